@@ -80,6 +80,7 @@ fortranobject_c = files(np_dirs[1] / 'fortranobject.c')
 kernel_sources = files(
   'fortran/hm_kinds.f90',
   'fortran/hm_status.f90',
+  'fortran/hm_substep.f90',
   'fortran/hm_sphere.f90',
   'fortran/hm_props.f90',
   'fortran/hm_state.f90',

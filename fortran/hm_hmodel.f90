@@ -2,22 +2,23 @@
 !> sub-increments, Love averaging (Eq. 21) and the consistent tangent, plus the initial state.
 !> Internal convention: compression positive, in-plane Voigt (11, 22, 12), engineering shear.
 module hm_hmodel
-  use hm_kinds, only: wp, pi
+  use hm_kinds, only: wp, pi, finite
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
   use hm_props, only: hm_params, HM_MODEL_HMICRO
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, IS_VOID, IS_FRAC_SLIDE, IS_FRAC_OPEN, IS_NSUB, &
                       IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, block_start
   use hm_directions, only: circle_directions
+  use hm_substep, only: substep_count
   use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
                         REGIME_OPEN, REGIME_STICK
   implicit none
   private
 
-  integer, parameter :: MAX_SUB = 100000   !! sub-increments per call, at most
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
 
   public :: hmodel_init, hmodel_update, hmodel_fabric, hmodel_substeps, isotropic_ratio
+  public :: strain_emax_2d
 
   !> Running sums of the Love average and of its tangent over the directions.
   type :: love_sums
@@ -38,17 +39,19 @@ contains
   end function hex_constants
 
   !> Number of sub-increments for a strain increment: its largest principal magnitude
-  !> divided by DE_SUB, rounded up (rotation invariant, at least 1). A relative slack of
-  !> 1e-9 keeps an increment of exactly DE_SUB in one sub-increment despite round-off in emax.
+  !> over DE_SUB, rounded up (hm_substep; rotation invariant, at least 1).
   pure integer function hmodel_substeps(par, deps)
     type(hm_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: deps(3)     !! strain increment (11, 22, gamma12)
-    real(wp) :: emax
-    emax = abs(0.5_wp*(deps(1) + deps(2))) + sqrt((0.5_wp*(deps(1) - deps(2)))**2 &
-           + (0.5_wp*deps(3))**2)
-    ! clamped in real arithmetic first: no integer overflow for a tiny DE_SUB
-    hmodel_substeps = max(1, ceiling(min(real(MAX_SUB, wp), emax/par%de_sub*(1.0_wp - 1.0e-9_wp))))
+    hmodel_substeps = substep_count(strain_emax_2d(deps), par%de_sub)
   end function hmodel_substeps
+
+  !> Largest principal magnitude of an in-plane strain increment (11, 22, gamma12).
+  pure real(wp) function strain_emax_2d(deps)
+    real(wp), intent(in) :: deps(3)  !! strain increment (11, 22, gamma12) (-)
+    strain_emax_2d = abs(0.5_wp*(deps(1) + deps(2))) + sqrt((0.5_wp*(deps(1) - deps(2)))**2 &
+                     + (0.5_wp*deps(3))**2)
+  end function strain_emax_2d
 
   !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form, MODEL_NOTES):
   !> (sin^2 a - cos^2 a - cos(a)/2) / (2 sin a cos a + sin(a)/2).
@@ -158,7 +161,8 @@ contains
   !> and the sensitivities of its state are carried through them, so DDSDDE is the exact
   !> derivative of the update performed. Stress: Love average over directions (Eq. 21),
   !> sigma = sum_k w_k (v s1 n n + v s2 t t)_k / sum_k w_k v_k.
-  !> On failure statev is left untouched.
+  !> On failure (a hexagon solve that fails, or a non-finite result) statev is left untouched:
+  !> the new state is written only at the very end.
   pure subroutine hmodel_update(par, deps, statev, sig, ddsdde, status, info)
     type(hm_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
@@ -171,16 +175,18 @@ contains
     type(hex_params) :: hp
     type(hex_result) :: r
     real(wp) :: pn(3, par%ndir), w(par%ndir)
+    ! the new state is kept apart until the update is known to be finite (then committed);
+    ! everything else lives per batch of CHUNK hexagons, so that the stack does not grow
+    ! with more than these five blocks
     real(wp) :: cn(par%ndir), sn(par%ndir), tn(par%ndir), l1n(par%ndir), l2n(par%ndir)
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix
     real(wp) :: ben(CHUNK), bet(CHUNK), bc(CHUNK), bs(CHUNK)
     real(wp) :: bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    real(wp) :: hs1(par%ndir), hs2(par%ndir), hv(par%ndir), ha1(2, par%ndir), ha2(2, par%ndir)
-    real(wp) :: hav(2, par%ndir)
+    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
     integer :: breg(CHUNK), k0, nk
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
     type(love_sums) :: acc
-    real(wp) :: asum, wk, p1, p2, p3, x, y, b, z(13)
+    real(wp) :: asum, zs(9), zt(13), chk
     integer :: nslide, nopen
     integer :: n, m, k, j, i, ic, is, it, il1, il2
     logical :: ok
@@ -201,6 +207,9 @@ contains
     il2 = block_start(IB_L2, n) - 1
     nslide = 0
     nopen = 0
+    ! running sums of the Love average and its tangent (love_add), in direction order
+    zs = 0.0_wp
+    zt = 0.0_wp
 
     if (m == 1) then
       ! one sub-increment (the common case): hexagons solved in batches (hex_solve_batch)
@@ -215,8 +224,7 @@ contains
                              statev(il2 + k0:il2 + k0 + nk - 1), statev(ic + k0:ic + k0 + nk - 1), &
                              statev(is + k0:is + k0 + nk - 1), statev(it + k0:it + k0 + nk - 1), &
                              l1n(k0:k0 + nk - 1), l2n(k0:k0 + nk - 1), bc, bs, tn(k0:k0 + nk - 1), &
-                             breg, hs1(k0:k0 + nk - 1), hs2(k0:k0 + nk - 1), hv(k0:k0 + nk - 1), &
-                             bds1, bds2, bdv, ok)
+                             breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
         if (.not. ok) then
           do i = 1, nk
             if (breg(i) == -99) exit
@@ -234,12 +242,13 @@ contains
           nopen = nopen + merge(1, 0, breg(i) == REGIME_OPEN)
           nslide = nslide + abs(merge(breg(i), 0, breg(i) /= REGIME_OPEN))
           ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
-          ha1(1, k) = -bds1(1, i)*l1n(k)
-          ha1(2, k) = -bds1(2, i)*l2n(k)
-          ha2(1, k) = -bds2(1, i)*l1n(k)
-          ha2(2, k) = -bds2(2, i)*l2n(k)
-          hav(1, k) = -bdv(1, i)*l1n(k)
-          hav(2, k) = -bdv(2, i)*l2n(k)
+          a1(1) = -bds1(1, i)*l1n(k)
+          a1(2) = -bds1(2, i)*l2n(k)
+          a2(1) = -bds2(1, i)*l1n(k)
+          a2(2) = -bds2(2, i)*l2n(k)
+          av(1) = -bdv(1, i)*l1n(k)
+          av(2) = -bdv(2, i)*l2n(k)
+          call love_add(zs, zt, w(k), pn(:, k), bs1(i), bs2(i), bv(i), a1, a2, av)
         end do
       end do
     else
@@ -253,51 +262,48 @@ contains
         t = statev(it + k)
         l1 = statev(il1 + k)
         l2 = statev(il2 + k)
-          ! jac: d(alpha, T1, l1, l2) / d(en, et) of the current sub-increment state
-          jac = 0.0_wp
-          do j = 1, m
-            l1 = l1*e1
-            l2 = l2*e2
-            zin(1, :) = e1*jac(3, :)
-            zin(1, 1) = zin(1, 1) - l1*rm
-            zin(2, :) = e2*jac(4, :)
-            zin(2, 2) = zin(2, 2) - l2*rm
-            zin(3, :) = jac(1, :)
-            zin(4, :) = jac(2, :)
-            call hex_solve(hp, l1, l2, c, s, t, r, ok)
-            if (.not. ok) then
-              status = HM_ERR_NO_CONVERGENCE
-              info(1) = real(k, wp)
-              info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
-              return
-            end if
-            do i = 1, 2
-              jac(1, i) = dot_product(r%da, zin(:, i))
-              jac(2, i) = dot_product(r%dt, zin(:, i))
-            end do
-            jac(3, :) = zin(1, :)
-            jac(4, :) = zin(2, :)
-            if (j < m) then
-              fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
-              c = r%c*fix
-              s = r%s*fix
-              t = r%t
-            end if
-          end do
-          ! derivatives of the Love moments and volume with respect to (en, et)
+        ! jac: d(alpha, T1, l1, l2) / d(en, et) of the current sub-increment state
+        jac = 0.0_wp
+        do j = 1, m
+          l1 = l1*e1
+          l2 = l2*e2
+          zin(1, :) = e1*jac(3, :)
+          zin(1, 1) = zin(1, 1) - l1*rm
+          zin(2, :) = e2*jac(4, :)
+          zin(2, 2) = zin(2, 2) - l2*rm
+          zin(3, :) = jac(1, :)
+          zin(4, :) = jac(2, :)
+          call hex_solve(hp, l1, l2, c, s, t, r, ok)
+          if (.not. ok) then
+            status = HM_ERR_NO_CONVERGENCE
+            info(1) = real(k, wp)
+            info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+            return
+          end if
           do i = 1, 2
-            a1(i) = dot_product(r%ds1, zin(:, i))
-            a2(i) = dot_product(r%ds2, zin(:, i))
-            av(i) = dot_product(r%dv, zin(:, i))
+            jac(1, i) = dot_product(r%da, zin(:, i))
+            jac(2, i) = dot_product(r%dt, zin(:, i))
           end do
+          jac(3, :) = zin(1, :)
+          jac(4, :) = zin(2, :)
+          if (j < m) then
+            fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
+            c = r%c*fix
+            s = r%s*fix
+            t = r%t
+          end if
+        end do
+        ! derivatives of the Love moments and volume with respect to (en, et)
+        do i = 1, 2
+          a1(i) = dot_product(r%ds1, zin(:, i))
+          a2(i) = dot_product(r%ds2, zin(:, i))
+          av(i) = dot_product(r%dv, zin(:, i))
+        end do
         ! keep cos^2 + sin^2 = 1 to round-off over long histories
         fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
-        c = r%c*fix
-        s = r%s*fix
-        t = r%t
-        cn(k) = c
-        sn(k) = s
-        tn(k) = t
+        cn(k) = r%c*fix
+        sn(k) = r%s*fix
+        tn(k) = r%t
         l1n(k) = l1
         l2n(k) = l2
         if (r%regime == REGIME_OPEN) then
@@ -305,72 +311,24 @@ contains
         else if (r%regime /= REGIME_STICK) then
           nslide = nslide + 1
         end if
-
-        hs1(k) = r%s1
-        hs2(k) = r%s2
-        hv(k) = r%v
-        ha1(:, k) = a1
-        ha2(:, k) = a2
-        hav(:, k) = av
+        call love_add(zs, zt, w(k), pn(:, k), r%s1, r%s2, r%v, a1, a2, av)
       end do
     end if
 
-    ! Love average and tangent sums (Eq. 21), with t(x)t = I - n(x)n, I = (1, 1, 0):
-    ! sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I, and likewise for the tangent
-    ! (ha = d(v s1, v s2, v)/d(en, et) of each hexagon).
-    ! (two loops, each with few enough running sums to stay in registers)
-    z = 0.0_wp
-    do k = 1, n
-      wk = w(k)
-      x = wk*(hs1(k) - hs2(k))
-      y = wk*(hav(1, k) - hav(2, k))
-      z(1) = z(1) + x*pn(1, k)
-      z(2) = z(2) + x*pn(2, k)
-      z(3) = z(3) + x*pn(3, k)
-      z(4) = z(4) + wk*hs2(k)
-      z(5) = z(5) + wk*hv(k)
-      z(6) = z(6) + y*pn(1, k)
-      z(7) = z(7) + y*pn(2, k)
-      z(8) = z(8) + y*pn(3, k)
-      z(9) = z(9) + wk*hav(2, k)
-    end do
-    acc%sdev = z(1:3)
-    acc%s2sum = z(4)
-    acc%vsum = z(5)
-    acc%vvec = z(6:8)
-    acc%vt = z(9)
-    z = 0.0_wp
-    do k = 1, n
-      wk = w(k)
-      p1 = pn(1, k)
-      p2 = pn(2, k)
-      p3 = pn(3, k)
-      b = wk*(ha1(1, k) - ha1(2, k) - ha2(1, k) + ha2(2, k))
-      x = wk*(ha1(2, k) - ha2(2, k))
-      y = wk*(ha2(1, k) - ha2(2, k))
-      z(1) = z(1) + b*p1*p1
-      z(2) = z(2) + b*p2*p1
-      z(3) = z(3) + b*p3*p1
-      z(4) = z(4) + b*p2*p2
-      z(5) = z(5) + b*p3*p2
-      z(6) = z(6) + b*p3*p3
-      z(7) = z(7) + x*p1
-      z(8) = z(8) + x*p2
-      z(9) = z(9) + x*p3
-      z(10) = z(10) + y*p1
-      z(11) = z(11) + y*p2
-      z(12) = z(12) + y*p3
-      z(13) = z(13) + wk*ha2(2, k)
-    end do
-    acc%bmat(1, 1) = z(1)
-    acc%bmat(2, 1) = z(2)
-    acc%bmat(3, 1) = z(3)
-    acc%bmat(2, 2) = z(4)
-    acc%bmat(3, 2) = z(5)
-    acc%bmat(3, 3) = z(6)
-    acc%cvec = z(7:9)
-    acc%evec = z(10:12)
-    acc%a22 = z(13)
+    acc%sdev = zs(1:3)
+    acc%s2sum = zs(4)
+    acc%vsum = zs(5)
+    acc%vvec = zs(6:8)
+    acc%vt = zs(9)
+    acc%bmat(1, 1) = zt(1)
+    acc%bmat(2, 1) = zt(2)
+    acc%bmat(3, 1) = zt(3)
+    acc%bmat(2, 2) = zt(4)
+    acc%bmat(3, 2) = zt(5)
+    acc%bmat(3, 3) = zt(6)
+    acc%cvec = zt(7:9)
+    acc%evec = zt(10:12)
+    acc%a22 = zt(13)
     acc%bmat(1, 2) = acc%bmat(2, 1)
     acc%bmat(1, 3) = acc%bmat(3, 1)
     acc%bmat(2, 3) = acc%bmat(3, 2)
@@ -385,6 +343,20 @@ contains
     end do
     ddsdde = ddsdde/acc%vsum
 
+    ! Commit only a finite update: one sum over the new state (a sum of finite numbers of
+    ! this size is finite; NaN and Inf propagate), the stress, the tangent and the volume.
+    chk = asum + sum(sig) + sum(ddsdde)
+    do k = 1, n
+      chk = chk + (cn(k) + sn(k)) + (tn(k) + l1n(k) + l2n(k))
+    end do
+    if (.not. (finite(chk) .and. acc%vsum > 0.0_wp)) then
+      status = HM_ERR_NO_CONVERGENCE
+      info = 0.0_wp
+      sig = 0.0_wp
+      ddsdde = 0.0_wp
+      return
+    end if
+
     statev(ic + 1:ic + n) = cn
     statev(is + 1:is + n) = sn
     statev(it + 1:it + n) = tn
@@ -397,6 +369,46 @@ contains
     status = HM_OK
 
   end subroutine hmodel_update
+
+  !> Add hexagon k to the running sums of the Love average and of its tangent (Eq. 21), with
+  !> t(x)t = I - n(x)n, I = (1, 1, 0): sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I,
+  !> and likewise for the tangent. zs: stress and volume sums, zt: tangent sums; (a1, a2, av)
+  !> = d(v s1, v s2, v)/d(en, et) of the hexagon.
+  pure subroutine love_add(zs, zt, wk, p, s1, s2, v, a1, a2, av)
+    real(wp), intent(inout) :: zs(9), zt(13)  !! running sums
+    real(wp), intent(in) :: wk                !! quadrature weight of the direction (-)
+    real(wp), intent(in) :: p(3)              !! n(x)n in Voigt form (11, 22, 12)
+    real(wp), intent(in) :: s1, s2, v         !! Love moments v s1, v s2 and volume v
+    real(wp), intent(in) :: a1(2), a2(2), av(2)  !! their d / d(en, et)
+    real(wp) :: x, y, b
+    x = wk*(s1 - s2)
+    y = wk*(av(1) - av(2))
+    zs(1) = zs(1) + x*p(1)
+    zs(2) = zs(2) + x*p(2)
+    zs(3) = zs(3) + x*p(3)
+    zs(4) = zs(4) + wk*s2
+    zs(5) = zs(5) + wk*v
+    zs(6) = zs(6) + y*p(1)
+    zs(7) = zs(7) + y*p(2)
+    zs(8) = zs(8) + y*p(3)
+    zs(9) = zs(9) + wk*av(2)
+    b = wk*(a1(1) - a1(2) - a2(1) + a2(2))
+    x = wk*(a1(2) - a2(2))
+    y = wk*(a2(1) - a2(2))
+    zt(1) = zt(1) + b*p(1)*p(1)
+    zt(2) = zt(2) + b*p(2)*p(1)
+    zt(3) = zt(3) + b*p(3)*p(1)
+    zt(4) = zt(4) + b*p(2)*p(2)
+    zt(5) = zt(5) + b*p(3)*p(2)
+    zt(6) = zt(6) + b*p(3)*p(3)
+    zt(7) = zt(7) + x*p(1)
+    zt(8) = zt(8) + x*p(2)
+    zt(9) = zt(9) + x*p(3)
+    zt(10) = zt(10) + y*p(1)
+    zt(11) = zt(11) + y*p(2)
+    zt(12) = zt(12) + y*p(3)
+    zt(13) = zt(13) + wk*a2(2)
+  end subroutine love_add
 
 
 

@@ -3,15 +3,19 @@
 !> Internal convention: compression positive, 3D Voigt (11, 22, 33, 12, 13, 23), engineering
 !> shear. The sign change to the FE convention happens in hm_umat only.
 module hm_material
-  use hm_kinds, only: wp, deg
+  use hm_kinds, only: wp, deg, finite
   use hm_status
   use hm_props, only: hm_params, params_from_props, prop_name, nprops_of_model, HM_MODEL_HMICRO, &
                       NPROPS_HMICRO, IP_NDIR, PROP_NAME_LEN, md_params, md_params_from_props, &
-                      model_of_props, HM_MODEL_MICRODIR, NPROPS_MICRODIR, JP_NDIR, JP_THETA_E
-  use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, nstatv_hmicro, nstatv_microdir
-  use hm_hmodel, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio
+                      model_of_props, HM_MODEL_MICRODIR, NPROPS_MICRODIR, JP_NDIR, JP_THETA_E, &
+                      IP_DE_SUB, IP_DE_MAX, JP_DE_SUB, JP_DE_MAX, de_sub_min_for, DE_MAX_MIN, &
+                      DE_MAX_MAX, IP_KN, IP_KT, IP_RG, JP_KN, JP_KT, JP_DENS
+  use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, nstatv_hmicro, nstatv_microdir, &
+                      hmodel_state_ok, microdir_state_ok, state_name, md_state_name
+  use hm_hmodel, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio, &
+                       strain_emax_2d
   use hm_microdir, only: microdir_init, microdir_update, microdir_substeps, strain_emax
-  use, intrinsic :: ieee_arithmetic, only: ieee_is_finite
+  use hm_substep, only: MAX_SUB
   implicit none
   private
 
@@ -19,6 +23,12 @@ module hm_material
   !> Out-of-plane strain increments (33, 13, 23) are accepted by the 2D model up to this
   !> fraction of the in-plane increment (round-off of hosts that expand plane strain to 3D).
   real(wp), parameter, public :: OOP_TOL = 1.0e-8_wp
+  !> Largest dimensionless contact stiffness kn/(2 rg p) of the H-model at its initial mean
+  !> pressure p. Normal forces are kn times overlaps taken from branch lengths of order 2 rg, so
+  !> their relative round-off is about eps kn/(2 rg p) (2.2e-6 at this bound): beyond it the
+  !> overlaps cannot be represented in double precision and the stress would be wrong without
+  !> notice (at 1e17 it is 6 % off, at 1e20 every force is zero).
+  real(wp), parameter, public :: KAPPA_MAX = 1.0e10_wp
 
   public :: material_update, material_nstatv, material_message, admissible_alpha0_range
 
@@ -66,7 +76,7 @@ contains
 
   !> The checks every model makes before an update, in this order: enough STATEV, a finite
   !> strain increment, not above DE_MAX; then either the first call (first = .true.) or a
-  !> state made by this model with this NDIR and finite.
+  !> state made by this model with this NDIR (its invariants are the model's own check).
   pure subroutine check_call(statev, need, model, ndir, deps, emax, de_max, first, status, info)
     real(wp), intent(in) :: statev(:)    !! STATEV
     integer, intent(in) :: need          !! STATEV entries the model needs
@@ -83,7 +93,7 @@ contains
     if (size(statev) < need) then
       status = HM_ERR_NSTATV
       info = [real(size(statev), wp), real(need, wp), real(ndir, wp), 0.0_wp]
-    else if (.not. all(ieee_is_finite(deps))) then
+    else if (.not. all(finite(deps))) then
       status = HM_ERR_NONFINITE_STRAIN
     else if (emax > de_max) then
       status = HM_ERR_INCREMENT_TOO_LARGE
@@ -96,29 +106,8 @@ contains
     else if (statev(IS_NDIR) /= real(ndir, wp)) then
       status = HM_ERR_STATE
       info(1:3) = [2.0_wp, statev(IS_NDIR), real(ndir, wp)]
-    else if (.not. all_finite(statev(1:need))) then
-      ! a corrupt state is refused before it can be half-used
-      status = HM_ERR_STATE
-      info(1) = 3.0_wp
     end if
   end subroutine check_call
-
-  !> True when every entry is finite: one pass with four running sums (the entries are of
-  !> order one, so a sum is finite unless an entry is NaN or Inf), cheap beside the update.
-  pure logical function all_finite(x)
-    real(wp), intent(in) :: x(:)
-    real(wp) :: a(4)
-    integer :: i, n
-    n = size(x)
-    a = 0.0_wp
-    do i = 1, n - 3, 4
-      a = a + x(i:i + 3)
-    end do
-    do i = 4*(n/4) + 1, n
-      a(1) = a(1) + x(i)
-    end do
-    all_finite = ieee_is_finite(a(1) + a(2) + a(3) + a(4))
-  end function all_finite
 
   !> Details for the message of a PROPS validation failure.
   pure function params_info(props, status, bad, nneeded) result(info)
@@ -159,8 +148,15 @@ contains
     select case (model)
     case (HM_MODEL_MICRODIR)
       call update_microdir(props, statev, sig, deps, ddsdde, nsub, status, info, s0)
-    case default   ! the H-model, which also reports the errors of an unknown model id
+    case (HM_MODEL_HMICRO)
       call update_hmicro(props, statev, sig, deps, ddsdde, nsub, status, info, s0)
+    case default
+      ddsdde = 0.0_wp
+      nsub = 0
+      s0 = sig
+      info = 0.0_wp
+      if (size(props) >= 1) info(1) = props(1)
+      if (status == HM_OK) status = HM_ERR_BAD_MODEL
     end select
     if (present(sig_start)) sig_start = s0
   end subroutine material_update
@@ -177,8 +173,9 @@ contains
     real(wp), intent(out) :: info(4)         !! details for the message
     real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     type(md_params) :: par
-    real(wp) :: st(size(statev)), sig0(6), sg(6), dd(6, 6), emax
-    integer :: need
+    real(wp) :: sig0(6), sg(6), dd(6, 6), emax
+    real(wp), allocatable :: st(:)
+    integer :: need, bad, ierr
     logical :: first
 
     sig_start = sig
@@ -188,13 +185,29 @@ contains
     if (status /= HM_OK) return
     need = nstatv_microdir(par%ndir)
     emax = 0.0_wp
-    if (all(ieee_is_finite(deps))) emax = strain_emax(deps)
+    if (all(finite(deps))) emax = strain_emax(deps)
     call check_call(statev, need, HM_MODEL_MICRODIR, par%ndir, deps, emax, par%de_max, first, &
                     status, info)
     if (status /= HM_OK) return
-    st = statev
+    if (.not. first) then
+      bad = microdir_state_ok(statev, par%ndir)
+      if (bad /= 0) then
+        status = HM_ERR_STATE
+        info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
+        return
+      end if
+    end if
+    ! The update works on a copy of the state it needs (not of the whole STATEV: a host may pass
+    ! more), on the heap: this model's per-direction work arrays are large (hm_microdir).
+    allocate (st(need), stat=ierr)
+    if (ierr /= 0) then
+      status = HM_ERR_NO_CONVERGENCE
+      info = [0.0_wp, 0.0_wp, 0.0_wp, 1.0_wp]
+      return
+    end if
+    st = statev(1:need)
     if (first) then
-      if (.not. all(ieee_is_finite(sig))) then
+      if (.not. all(finite(sig))) then
         status = HM_ERR_INITIAL_STRESS
         info(1:3) = sig(1:3)
         return
@@ -208,15 +221,16 @@ contains
 
     call microdir_update(par, deps, st, sg, dd, status, info)
     if (status /= HM_OK) return
-    if (.not. (all(ieee_is_finite(sg)) .and. all(ieee_is_finite(dd)))) then
+    if (.not. (all(finite(sg)) .and. all(finite(dd)) .and. microdir_state_ok(st, par%ndir) == 0)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
+      sig_start = sig
       return
     end if
     nsub = microdir_substeps(par, deps)
     sig = sg
     ddsdde = dd
-    statev = st
+    statev(1:need) = st
     status = HM_OK
   end subroutine update_microdir
 
@@ -232,8 +246,8 @@ contains
     real(wp), intent(out) :: info(4)         !! details for the message
     real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     type(hm_params) :: par
-    real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), st(size(statev)), scale, emax
-    integer :: need, i
+    real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), scale, emax, p, kappa
+    integer :: need, i, bad
     logical :: first
 
     sig_start = sig
@@ -245,7 +259,7 @@ contains
     need = nstatv_hmicro(par%ndir)
     d2 = deps([1, 2, 4])
     emax = 0.0_wp
-    if (all(ieee_is_finite(deps))) then
+    if (all(finite(deps))) then
       scale = maxval(abs(d2))
       if (size(statev) >= need .and. &
           max(abs(deps(3)), abs(deps(5)), abs(deps(6))) > OOP_TOL*scale + 1.0e-300_wp) then
@@ -253,34 +267,45 @@ contains
         info(1:3) = deps([3, 5, 6])
         return
       end if
-      emax = abs(0.5_wp*(d2(1) + d2(2))) + sqrt((0.5_wp*(d2(1) - d2(2)))**2 + (0.5_wp*d2(3))**2)
+      emax = strain_emax_2d(d2)
     end if
     call check_call(statev, need, HM_MODEL_HMICRO, par%ndir, deps, emax, par%de_max, first, &
                     status, info)
     if (status /= HM_OK) return
 
     if (first) then
-      ! first call: build the state in a copy, so that a failure leaves STATEV as it was
-      if (.not. all(ieee_is_finite(sig))) then
+      if (.not. all(finite(sig))) then
         status = HM_ERR_INITIAL_STRESS
         info(1:3) = sig([1, 2, 4])
         return
       end if
       sig0 = sig([1, 2, 4])
       if (all(sig0 == 0.0_wp)) sig0 = [par%p0, par%p0, 0.0_wp]
-      st = statev
-      call hmodel_init(par, sig0, st, sig2, status, info)
-      if (status /= HM_OK) return
-      sig_start = [sig2(1), sig2(2), 0.5_wp*(sig2(1) + sig2(2)), sig2(3), 0.0_wp, 0.0_wp]
-      call hmodel_update(par, d2, st, sig2, dd2, status, info)
-      if (status == HM_OK) statev = st
+      ! overlaps representable at the initial pressure (KAPPA_MAX)
+      p = 0.5_wp*(sig0(1) + sig0(2))
+      if (p > 0.0_wp) then
+        kappa = par%kn/(p*par%d0)
+        if (.not. kappa <= KAPPA_MAX) then
+          status = HM_ERR_STIFFNESS_RANGE
+          info = [kappa, KAPPA_MAX, p, par%d0]
+          return
+        end if
+      end if
+      call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
     else
-      ! hmodel_update leaves statev untouched when it fails
-      call hmodel_update(par, d2, statev, sig2, dd2, status, info)
+      bad = hmodel_state_ok(statev, par%ndir)
+      if (bad /= 0) then
+        status = HM_ERR_STATE
+        info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
+        return
+      end if
+      ! hmodel_update writes statev only once the update is known to be finite
+      call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info)
     end if
-    if (status == HM_OK .and. .not. (all(ieee_is_finite(sig2)) .and. all(ieee_is_finite(dd2)))) &
-      status = HM_ERR_NO_CONVERGENCE
-    if (status /= HM_OK) return
+    if (status /= HM_OK) then
+      sig_start = sig
+      return
+    end if
     nsub = hmodel_substeps(par, d2)
 
     ! Plane strain in a 3D host [choice]: sigma_33 = (sigma_11 + sigma_22)/2, the 2D mean
@@ -298,6 +323,30 @@ contains
     end do
     status = HM_OK
   end subroutine update_hmicro
+
+  !> First call of the H-model: build the state from sig0 in a copy (of the entries the model
+  !> needs, NSTATV-independent), apply the first increment to it, and commit it only on success.
+  pure subroutine first_update(par, sig0, d2, statev, sig2, dd2, sig_start, status, info)
+    type(hm_params), intent(in) :: par     !! parameters
+    real(wp), intent(in) :: sig0(3)        !! initial stress (11, 22, 12), compression > 0
+    real(wp), intent(in) :: d2(3)          !! strain increment (11, 22, gamma12)
+    real(wp), intent(inout) :: statev(:)   !! the model's STATEV entries, written on success
+    real(wp), intent(out) :: sig2(3)       !! new stress (11, 22, 12)
+    real(wp), intent(out) :: dd2(3, 3)     !! tangent
+    real(wp), intent(inout) :: sig_start(6) !! stress of the initial state (set on success)
+    integer, intent(out) :: status         !! HM_OK or an HM_ERR_* code
+    real(wp), intent(out) :: info(4)       !! details for the message
+    real(wp) :: st(size(statev)), s0(3)
+    dd2 = 0.0_wp
+    st = statev
+    call hmodel_init(par, sig0, st, s0, status, info)
+    sig2 = s0
+    if (status /= HM_OK) return
+    call hmodel_update(par, d2, st, sig2, dd2, status, info)
+    if (status /= HM_OK) return
+    sig_start = [s0(1), s0(2), 0.5_wp*(s0(1) + s0(2)), s0(3), 0.0_wp, 0.0_wp]
+    statev = st
+  end subroutine first_update
 
   !> Range of alpha_0 for which an isotropic state has admissible forces (|T1| <= tan(phi_g) N1):
   !> bisection on the closed form of hm_hmodel:isotropic_ratio. Returns amin > amax if empty.
@@ -342,15 +391,15 @@ contains
     amax = a
   end subroutine admissible_alpha0_range
 
-  !> A message a user can act on, for a status code and its info values.
+  !> A message a user can act on, for a status code and its info values. Numbers are written
+  !> with num() (never a fixed width, so never Fortran's overflow asterisks).
   function material_message(status, info, props) result(msg)
     integer, intent(in) :: status      !! HM_* code
     real(wp), intent(in) :: info(4)    !! details returned with it
     real(wp), intent(in) :: props(:)   !! PROPS of the call (for names and ranges)
     character(len=HM_MSG_LEN) :: msg
-    character(len=PROP_NAME_LEN) :: name
     real(wp) :: amin, amax
-    integer :: i, model, mstat
+    integer :: model, mstat
 
     call model_of_props(props, model, mstat)
     if (model == HM_MODEL_MICRODIR) then
@@ -359,54 +408,65 @@ contains
     end if
     select case (status)
     case (HM_ERR_NO_CONVERGENCE)
-      write (msg, '(a,i0,a,f7.2,a)') 'the hexagon solve failed at direction ', nint(info(1)), &
-        ' (theta = ', info(2), ' deg): increment refused, stress and state unchanged; '// &
-        'cut the time step back'
+      if (info(1) >= 1.0_wp) then
+        msg = 'the hexagon solve failed at direction '//num(info(1))//' (theta = '// &
+              num(info(2), 5)//' deg): increment refused, stress and state unchanged; '// &
+              'cut the time step back'
+      else
+        msg = 'the update gave a non-finite stress, tangent or state: increment refused, '// &
+              'stress and state unchanged; cut the time step back'
+      end if
     case (HM_ERR_NPROPS)
-      write (msg, '(a,i0,a,i0,a)') 'too few material constants: NPROPS = ', nint(info(1)), &
-        ', the H-microdirectional model (MODEL = 1) reads ', nint(info(2)), &
-        ' (MODEL, KN, KT, PHI_G, ALPHA0, RG, NDIR, P0, DE_SUB, DE_MAX)'
+      msg = 'too few material constants: NPROPS = '//num(info(1))//', the H-microdirectional '// &
+            'model (MODEL = 1) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, ALPHA0, RG, '// &
+            'NDIR, P0, DE_SUB, DE_MAX)'
     case (HM_ERR_BAD_PARAMETER)
-      i = nint(info(1))
-      name = prop_name(HM_MODEL_HMICRO, i)
-      write (msg, '(a,i0,a,a,a,g0.6,a,a)') 'material constant PROPS(', i, ') = ', trim(name), &
-        ' = ', info(2), ' is out of range: ', trim(param_range(i))
+      msg = bad_parameter_message(HM_MODEL_HMICRO, info, props)
     case (HM_ERR_NSTATV)
-      write (msg, '(a,i0,a,i0,a,i0,a)') 'too few state variables: NSTATV = ', nint(info(1)), &
-        ', the model needs ', nint(info(2)), ' for NDIR = ', nint(info(3)), &
-        ' (7 + 5*NDIR); set *DEPVAR to at least that'
+      msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
+            num(info(2))//' for NDIR = '//num(info(3))//' (7 + 5*NDIR); set *DEPVAR to at '// &
+            'least that'
     case (HM_ERR_NTENS)
-      write (msg, '(a,i0,a,i0,a,i0,a)') 'unsupported stress components: NTENS = ', nint(info(1)), &
-        ', NDI = ', nint(info(2)), ', NSHR = ', nint(info(3)), &
-        '; the 2D model needs plane strain (NTENS = 4) or 3D-expanded plane strain '// &
-        '(NTENS = 6 with zero out-of-plane strain); plane stress is not supported'
+      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
+            ', NSHR = '//num(info(3))//'; the 2D model needs plane strain (NTENS = 4) or '// &
+            '3D-expanded plane strain (NTENS = 6 with zero out-of-plane strain); plane stress '// &
+            'is not supported'
     case (HM_ERR_INADMISSIBLE_INITIAL)
       call admissible_alpha0_range(info(4), amin, amax)
-      write (msg, '(a,i0,a,f7.2,a,f7.4,a,f7.4,a,f6.2,a,f6.2,a,f6.2,a)') &
-        'initial state not admissible: hexagon ', nint(info(1)), ' (theta = ', info(2), &
-        ' deg) would need |T1|/N1 = ', info(3), ' > tan(PHI_G) = ', info(4), &
-        '. Under isotropic stress ALPHA0 must lie in [', amin/deg, ', ', amax/deg, &
-        '] deg for PHI_G = ', atan(info(4))/deg, &
-        ' deg; an anisotropic initial stress narrows this range'
+      msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
+            num(info(2), 5)//' deg) would need |T1|/N1 = '//num(info(3), 5)//' > tan(PHI_G) = '// &
+            num(info(4), 5)//'. Under isotropic stress ALPHA0 must lie in ['//num(amin/deg, 4)// &
+            ', '//num(amax/deg, 4)//'] deg for PHI_G = '//num(atan(info(4))/deg, 4)// &
+            ' deg; an anisotropic initial stress narrows this range'
     case (HM_ERR_INITIAL_STRESS)
       if (info(4) < 0.0_wp) then
-        write (msg, '(a,3(1x,es11.4),a)') 'initial stress (11, 22, 12) =', -info(1:3), &
-          ' (tension positive) cannot be carried: the contact overlaps it needs are not '// &
-          'small against the grain size (forces of order kn rg); raise KN or RG, or lower '// &
-          'the initial stress'
+        msg = 'initial stress (11, 22, 12) = ('//num(-info(1))//', '//num(-info(2))//', '// &
+              num(-info(3))//') (tension positive) cannot be carried: the contact overlaps it '// &
+              'needs are not small against the grain size (forces of order kn rg); raise KN '// &
+              'or RG, or lower the initial stress'
       else
-        write (msg, '(a,3(1x,es11.4),a)') 'initial stress not compressive: in-plane stress '// &
-          '(11, 22, 12) =', -info(1:3), ' (tension positive); give a compressive STRESS on '// &
-          'the first call (*INITIAL CONDITIONS, TYPE=STRESS) or P0 > 0 in PROPS'
+        msg = 'initial stress not compressive: in-plane stress (11, 22, 12) = ('// &
+              num(-info(1))//', '//num(-info(2))//', '//num(-info(3))//') (tension '// &
+              'positive); give a compressive STRESS on the first call (*INITIAL CONDITIONS, '// &
+              'TYPE=STRESS) or P0 > 0 in PROPS'
       end if
+    case (HM_ERR_STIFFNESS_RANGE)
+      msg = 'contact stiffness out of the representable range: kn/(2 rg p) = '// &
+            num(info(1), 4)//' at the initial mean pressure p = '//num(info(3), 5)// &
+            ' (KN = '//num(prop(props, IP_KN))//', RG = '//num(prop(props, IP_RG))// &
+            '); the contact overlaps p/kn would be below '//num(1.0_wp/info(2), 2)// &
+            ' of the grain size and the forces would lose their precision. kn/(2 rg p) '// &
+            'must be at most '//num(info(2), 2)//': lower KN, or check the units of KN, RG '// &
+            'and the stress (one system for all)'
     case (HM_ERR_OUT_OF_PLANE)
-      write (msg, '(a,3(1x,es11.4),a)') 'out-of-plane strain increments (33, 13, 23) =', &
-        -info(1:3), ' are not zero: the H-microdirectional model is 2D (plane strain) '// &
-        'and cannot be used with 3D elements'
+      msg = 'out-of-plane strain increments (33, 13, 23) = ('//num(-info(1))//', '// &
+            num(-info(2))//', '//num(-info(3))//') are not zero: the H-microdirectional '// &
+            'model is 2D (plane strain) and cannot be used with 3D elements'
+    case (HM_ERR_STATE)
+      msg = state_message(HM_MODEL_HMICRO, info, props)
     case default
       msg = material_message_common(status, info)
     end select
-    if (size(props) < 0) msg = ''
   end function material_message
 
   !> Messages of the microdirectional model (MODEL = 2) where they differ from the H-model's.
@@ -415,44 +475,101 @@ contains
     real(wp), intent(in) :: info(4)    !! details returned with it
     real(wp), intent(in) :: props(:)   !! PROPS of the call
     character(len=HM_MSG_LEN) :: msg
-    integer :: i
     select case (status)
     case (HM_ERR_NO_CONVERGENCE)
-      msg = 'the microdirectional update gave a non-finite stress or tangent: increment '// &
-            'refused, stress and state unchanged; cut the time step back'
+      if (info(4) == 1.0_wp) then
+        msg = 'could not allocate the work arrays of the microdirectional update: increment '// &
+              'refused, stress and state unchanged'
+      else
+        msg = 'the microdirectional update gave a non-finite stress, tangent or state: '// &
+              'increment refused, stress and state unchanged; cut the time step back'
+      end if
     case (HM_ERR_NPROPS)
-      write (msg, '(a,i0,a,i0,a)') 'too few material constants: NPROPS = ', nint(info(1)), &
-        ', the microdirectional model (MODEL = 2) reads ', nint(info(2)), &
-        ' (MODEL, KN, KT, PHI_G, THETA_E, DENS, LAMBDA, NDIR, P0, DE_SUB, DE_MAX)'
+      msg = 'too few material constants: NPROPS = '//num(info(1))//', the microdirectional '// &
+            'model (MODEL = 2) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, THETA_E, DENS, '// &
+            'LAMBDA, NDIR, P0, DE_SUB, DE_MAX)'
     case (HM_ERR_BAD_PARAMETER)
-      i = nint(info(1))
-      write (msg, '(a,i0,a,a,a,g0.6,a,a)') 'material constant PROPS(', i, ') = ', &
-        trim(prop_name(HM_MODEL_MICRODIR, i)), ' = ', info(2), ' is out of range: ', &
-        trim(md_param_range(i))
+      msg = bad_parameter_message(HM_MODEL_MICRODIR, info, props)
     case (HM_ERR_NSTATV)
-      write (msg, '(a,i0,a,i0,a,i0,a)') 'too few state variables: NSTATV = ', nint(info(1)), &
-        ', the microdirectional model needs ', nint(info(2)), ' for NDIR = ', nint(info(3)), &
-        ' (18 + 4*NDIR); set *DEPVAR to at least that'
+      msg = 'too few state variables: NSTATV = '//num(info(1))//', the microdirectional model '// &
+            'needs '//num(info(2))//' for NDIR = '//num(info(3))//' (18 + 4*NDIR); set '// &
+            '*DEPVAR to at least that'
     case (HM_ERR_NTENS)
-      write (msg, '(a,i0,a,i0,a,i0,a)') 'unsupported stress components: NTENS = ', nint(info(1)), &
-        ', NDI = ', nint(info(2)), ', NSHR = ', nint(info(3)), &
-        '; the 3D model needs NTENS = 6 (3D) or NTENS = 4 (plane strain, axisymmetric: '// &
-        '13 and 23 are zero by symmetry); plane stress is not supported'
+      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
+            ', NSHR = '//num(info(3))//'; the 3D model needs NTENS = 6 (3D) or NTENS = 4 '// &
+            '(plane strain, axisymmetric: 13 and 23 are zero by symmetry); plane stress is '// &
+            'not supported'
     case (HM_ERR_INADMISSIBLE_INITIAL)
-      write (msg, '(a,i0,a,es11.4,a,es11.4,a)') 'initial stress not admissible: direction ', &
-        nint(info(1)), ' would need a tensile normal force (scaled gn = ', info(2), &
-        ' at mean pressure ', info(3), '). With normal initial forces gn = n.B.n, '// &
-        'B = 3 p I + 7.5 dev(sigma), the smallest principal stress must be at least '// &
-        '0.6 times the mean pressure'
+      msg = 'initial stress not admissible: direction '//num(info(1))//' would need a '// &
+            'tensile normal force (scaled gn = '//num(info(2), 5)//' at mean pressure '// &
+            num(info(3), 5)//'). With normal initial forces gn = n.B.n, B = 3 p I + 7.5 '// &
+            'dev(sigma), the smallest principal stress must be at least 0.6 times the mean '// &
+            'pressure'
     case (HM_ERR_INITIAL_STRESS)
-      write (msg, '(a,3(1x,es11.4),a)') 'initial stress not compressive: normal stresses '// &
-        '(11, 22, 33) =', -info(1:3), ' (tension positive) have no compressive mean; give a '// &
-        'compressive STRESS on the first call (*INITIAL CONDITIONS, TYPE=STRESS) or P0 > 0'
+      msg = 'initial stress not compressive: normal stresses (11, 22, 33) = ('// &
+            num(-info(1))//', '//num(-info(2))//', '//num(-info(3))//') (tension positive) '// &
+            'have no compressive mean; give a compressive STRESS on the first call (*INITIAL '// &
+            'CONDITIONS, TYPE=STRESS) or P0 > 0'
+    case (HM_ERR_STATE)
+      msg = state_message(HM_MODEL_MICRODIR, info, props)
     case default
       msg = material_message_common(status, info)
     end select
-    if (size(props) < 0) msg = ''
   end function microdir_message
+
+  !> PROPS(i) out of range: its name, value and the range that works.
+  function bad_parameter_message(model, info, props) result(msg)
+    integer, intent(in) :: model       !! HM_MODEL_* id
+    real(wp), intent(in) :: info(4)    !! (index, value)
+    real(wp), intent(in) :: props(:)   !! PROPS of the call
+    character(len=HM_MSG_LEN) :: msg
+    character(len=160) :: rng
+    integer :: i
+    i = 0
+    if (info(1) >= 1.0_wp .and. info(1) <= real(size(props), wp)) i = nint(info(1))
+    if (model == HM_MODEL_MICRODIR) then
+      rng = md_param_range(i, props)
+    else
+      rng = param_range(i, props)
+    end if
+    msg = 'material constant PROPS('//num(info(1))//') = '//trim(prop_name(model, i))//' = '// &
+          num(info(2), 6)//' is out of range: '//trim(rng)
+  end function bad_parameter_message
+
+  !> STATEV refused: not of this model, another NDIR, or a corrupt entry (named).
+  function state_message(model, info, props) result(msg)
+    integer, intent(in) :: model       !! HM_MODEL_* id
+    real(wp), intent(in) :: info(4)    !! (kind, ...) as set by check_call and the models
+    real(wp), intent(in) :: props(:)   !! PROPS of the call
+    character(len=HM_MSG_LEN) :: msg
+    integer :: i, ndir
+    select case (nint(max(0.0_wp, min(9.0_wp, info(1)))))
+    case (1)
+      msg = 'STATEV is not a state of this model (INIT = '//num(info(2))//', MODEL = '// &
+            num(info(3))//'); start from zero state variables'
+    case (2)
+      msg = 'STATEV was built for NDIR = '//num(info(2))//' but PROPS has NDIR = '// &
+            num(info(3))//'; NDIR cannot change during an analysis'
+    case (3)
+      i = 0
+      if (info(2) >= 1.0_wp .and. info(2) < 1.0e7_wp) i = nint(info(2))
+      if (model == HM_MODEL_MICRODIR) then
+        ndir = nint(prop(props, JP_NDIR))
+        msg = 'STATEV is corrupt: STATEV('//num(info(2))//') = '//trim(md_state_name(i, ndir))// &
+              ' = '//num(info(3), 6)//' breaks an invariant of the state (forces and strains '// &
+              'finite, OMEGA >= 0, a unit cone axis when HAS_CONE = 1, fractions in [0, 1]); '// &
+              'the state was not made by this model, or was overwritten'
+      else
+        ndir = nint(prop(props, IP_NDIR))
+        msg = 'STATEV is corrupt: STATEV('//num(info(2))//') = '//trim(state_name(i, ndir))// &
+              ' = '//num(info(3), 6)//' breaks an invariant of the state (COSA^2 + SINA^2 = 1, '// &
+              'SINA > 0, L1 > 0, L2 > 0, T1 finite, VOID_RATIO > -1, fractions in [0, 1]); '// &
+              'the state was not made by this model, or was overwritten'
+      end if
+    case default
+      msg = 'STATEV contains NaN or Inf: the state is corrupt'
+    end select
+  end function state_message
 
   !> Messages that do not depend on the model.
   function material_message_common(status, info) result(msg)
@@ -466,33 +583,32 @@ contains
       msg = 'the strain increment contains NaN or Inf (a diverging host iteration?): '// &
             'increment refused, stress and state unchanged; cut the time step back'
     case (HM_ERR_INCREMENT_TOO_LARGE)
-      write (msg, '(a,es10.3,a,es10.3,a)') 'strain increment too large: principal magnitude ', &
-        info(1), ' exceeds DE_MAX = ', info(2), '; increment refused, cut the time step back '// &
-        '(or raise DE_MAX in PROPS)'
+      msg = 'strain increment too large: principal magnitude '//num(info(1), 4)// &
+            ' exceeds DE_MAX = '//num(info(2), 4)//'; increment refused, cut the time step '// &
+            'back (or raise DE_MAX in PROPS)'
     case (HM_ERR_BAD_MODEL)
-      write (msg, '(a,g0.6,a)') 'unknown model id PROPS(1) = ', info(1), &
-        '; available: 1 = H-microdirectional (2D, plane strain), 2 = microdirectional (3D)'
-    case (HM_ERR_STATE)
-      select case (nint(info(1)))
-      case (1)
-        write (msg, '(a,g0.4,a,g0.4,a)') 'STATEV is not a state of this model (INIT = ', &
-          info(2), ', MODEL = ', info(3), '); start from zero state variables'
-      case (2)
-        write (msg, '(a,i0,a,i0,a)') 'STATEV was built for NDIR = ', nint(info(2)), &
-          ' but PROPS has NDIR = ', nint(info(3)), '; NDIR cannot change during an analysis'
-      case default
-        msg = 'STATEV contains NaN or Inf: the state is corrupt'
-      end select
+      msg = 'unknown model id PROPS(1) = '//num(info(1), 6)//'; available: 1 = '// &
+            'H-microdirectional (2D, plane strain), 2 = microdirectional (3D)'
     case default
       write (msg, '(a,i0)') 'unknown status code ', status
     end select
   end function material_message_common
 
-  pure function md_param_range(i) result(txt)
-    integer, intent(in) :: i
-    character(len=80) :: txt
+  !> PROPS(i), or 0 when PROPS is shorter.
+  pure real(wp) function prop(props, i)
+    real(wp), intent(in) :: props(:)  !! PROPS
+    integer, intent(in) :: i          !! index
+    prop = 0.0_wp
+    if (i >= 1 .and. i <= size(props)) prop = props(i)
+  end function prop
+
+  !> The range that works for PROPS(i) of the microdirectional model.
+  function md_param_range(i, props) result(txt)
+    integer, intent(in) :: i           !! PROPS index
+    real(wp), intent(in) :: props(:)   !! PROPS (DE_SUB's bound depends on DE_MAX)
+    character(len=160) :: txt
     select case (i)
-    case (2, 3, 6)
+    case (JP_KN, JP_KT, JP_DENS)
       txt = 'must be finite and > 0'
     case (4)
       txt = 'must be in (0, 90) deg'
@@ -502,32 +618,99 @@ contains
       txt = 'must be in [0, 1000]'
     case (JP_NDIR)
       txt = 'must be one of 7 13 19 25 43 55 73 85 97 151 175 217 295'
-    case (10)
-      txt = 'must be 0 (the default) or from 1e-7 up'
-    case (9, 11)
+    case (JP_DE_SUB)
+      txt = de_sub_range(prop(props, JP_DE_MAX))
+    case (JP_DE_MAX)
+      txt = 'must be 0 (the default, 0.05) or in ['//num(DE_MAX_MIN)//', '//num(DE_MAX_MAX)//']'
+    case (9)
       txt = 'must be finite and >= 0'
     case default
       txt = 'must be finite'
     end select
   end function md_param_range
 
-  pure function param_range(i) result(txt)
-    integer, intent(in) :: i
-    character(len=80) :: txt
+  !> The range that works for PROPS(i) of the H-model.
+  function param_range(i, props) result(txt)
+    integer, intent(in) :: i           !! PROPS index
+    real(wp), intent(in) :: props(:)   !! PROPS (DE_SUB's bound depends on DE_MAX)
+    character(len=160) :: txt
     select case (i)
-    case (2, 3, 6)
+    case (IP_KN, IP_KT, IP_RG)
       txt = 'must be finite and > 0'
     case (4, 5)
       txt = 'must be in (0, 90) deg'
     case (IP_NDIR)
       txt = 'must be a whole number from 4 to 720'
-    case (9)
-      txt = 'must be 0 (the default) or from 1e-7 up'
-    case (8, 10)
+    case (IP_DE_SUB)
+      txt = de_sub_range(prop(props, IP_DE_MAX))
+    case (IP_DE_MAX)
+      txt = 'must be 0 (the default, 0.05) or in ['//num(DE_MAX_MIN)//', '//num(DE_MAX_MAX)//']'
+    case (8)
       txt = 'must be finite and >= 0'
     case default
       txt = 'must be finite'
     end select
   end function param_range
+
+  !> The range of DE_SUB for a DE_MAX (as given in PROPS).
+  function de_sub_range(de_max) result(txt)
+    real(wp), intent(in) :: de_max  !! PROPS value of DE_MAX (0: the default)
+    character(len=160) :: txt
+    txt = 'must be 0 (the model''s default) or at least '//num(de_sub_min_for(de_max), 3)// &
+          ': an increment of DE_MAX must not need more than '//num(real(MAX_SUB, wp))// &
+          ' sub-increments (raise DE_SUB or lower DE_MAX)'
+  end function de_sub_range
+
+  !> A number for a message, with `digits` significant digits (default 6) and trailing zeros
+  !> removed: plain (0.35, 42.8, 200000) from 0.1 to below 1e7, else scientific (2.5e17,
+  !> 1e-3). Never a fixed width, so never asterisks; NaN and Inf are written as such.
+  function num(x, digits) result(txt)
+    real(wp), intent(in) :: x               !! value
+    integer, intent(in), optional :: digits !! significant digits (1 to 17)
+    character(len=:), allocatable :: txt
+    character(len=48) :: buf, fmt
+    integer :: d, e, i, ex
+    d = 6
+    if (present(digits)) d = max(1, min(17, digits))
+    if (x /= x) then
+      txt = 'NaN'
+      return
+    else if (x > huge(x)) then
+      txt = 'Inf'
+      return
+    else if (x < -huge(x)) then
+      txt = '-Inf'
+      return
+    end if
+    if (abs(x) < 1.0e7_wp .and. x == aint(x)) then
+      write (buf, '(i0)') int(x, kind=8)
+      txt = trim(buf)
+      return
+    end if
+    if (abs(x) >= 0.1_wp .and. abs(x) < 1.0e7_wp) then
+      write (fmt, '(a,i0,a)') '(g0.', d, ')'
+    else
+      write (fmt, '(a,i0,a,i0,a)') '(es', d + 10, '.', d - 1, 'e3)'
+    end if
+    write (buf, fmt) x
+    buf = adjustl(buf)
+    e = index(buf, 'E')
+    if (e == 0) e = len_trim(buf) + 1
+    ! strip trailing zeros (and a trailing point) of the mantissa
+    i = e - 1
+    if (index(buf(1:i), '.') > 0) then
+      do while (i > 1 .and. buf(i:i) == '0')
+        i = i - 1
+      end do
+      if (buf(i:i) == '.') i = i - 1
+    end if
+    if (e > len_trim(buf)) then
+      txt = buf(1:i)
+    else
+      read (buf(e + 1:len_trim(buf)), *) ex
+      write (fmt, '(i0)') ex
+      txt = buf(1:i)//'e'//trim(fmt)
+    end if
+  end function num
 
 end module hm_material

@@ -38,11 +38,11 @@ module hm_microdir
                       JS_FRAC_CONE, JS_EPS, JS_AXIS, JS_HAS_CONE, JB_GN, JB_GT1, JB_GT2, JB_OMEGA, &
                       md_block_start
   use hm_sphere, only: sphere_rule
+  use hm_substep, only: substep_count
   use hm_contact, only: contact_params, contact_step, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
   implicit none
   private
 
-  integer, parameter :: MAX_SUB = 100000       !! sub-increments per call, at most
   real(wp), parameter :: CONE_RTOL = 1.0e-6_wp !! relative gap of the two largest principal strains
   real(wp), parameter :: CONE_ATOL = 1.0e-12_wp !! absolute gap below which there is no cone axis
 
@@ -140,8 +140,7 @@ contains
   pure integer function microdir_substeps(par, deps)
     type(md_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: deps(6)     !! strain increment
-    ! clamped in real arithmetic first: no integer overflow for a tiny DE_SUB
-    microdir_substeps = max(1, ceiling(min(real(MAX_SUB, wp), strain_emax(deps)/par%de_sub)))
+    microdir_substeps = substep_count(strain_emax(deps), par%de_sub)
   end function microdir_substeps
 
   !> Cone axis of an accumulated strain: the principal direction of its largest (most

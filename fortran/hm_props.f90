@@ -12,8 +12,8 @@
 !> | 6     | RG      | length         | grain radius r_g (free contact length 2 r_g)         | > 0              |
 !> | 7     | NDIR    | -              | number of hexagon directions over [0, pi)            | 4 .. 720        |
 !> | 8     | P0      | stress         | initial isotropic pressure (used if STRESS = 0)      | >= 0             |
-!> | 9     | DE_SUB  | -              | largest strain sub-increment (0: default 1e-2)       | >= 0             |
-!> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | >= 0             |
+!> | 9     | DE_SUB  | -              | largest strain sub-increment (0: default 1e-2)       | 0, >= DE_MAX/1e4 |
+!> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !>
 !> Microdirectional model (MODEL = 2), 3D (paper section 2, docs/microdir.md). Any consistent
 !> unit system:
@@ -29,15 +29,15 @@
 !> | 7     | LAMBDA  | -              | fabric rate: d omega/omega = LAMBDA deps_nn [choice] | [0, 1000]        |
 !> | 8     | NDIR    | -              | half-sphere directions (a Lebedev rule, hm_sphere)   | 7, 13, ..., 295  |
 !> | 9     | P0      | stress         | initial isotropic pressure (used if STRESS = 0)      | >= 0             |
-!> | 10    | DE_SUB  | -              | largest strain sub-increment (0: default 1e-4)       | >= 0             |
-!> | 11    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | >= 0             |
+!> | 10    | DE_SUB  | -              | largest strain sub-increment (0: default 1e-4)       | 0, >= DE_MAX/1e4 |
+!> | 11    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !>
 !> Angles are given in degrees at the boundary and converted to radians here, once.
 module hm_props
-  use hm_kinds, only: wp, deg
+  use hm_kinds, only: wp, deg, finite
   use hm_status, only: HM_OK, HM_ERR_NPROPS, HM_ERR_BAD_MODEL, HM_ERR_BAD_PARAMETER
   use hm_sphere, only: sphere_rule_index
-  use, intrinsic :: ieee_arithmetic, only: ieee_is_finite
+  use hm_substep, only: MAX_SUB, SUB_SLACK
   implicit none
   private
 
@@ -52,6 +52,9 @@ module hm_props
   real(wp), parameter, public :: DE_SUB_DEFAULT = 1.0e-2_wp  !! default largest sub-increment
   real(wp), parameter, public :: DE_SUB_MIN = 1.0e-7_wp      !! smallest DE_SUB accepted (not 0)
   real(wp), parameter, public :: DE_MAX_DEFAULT = 5.0e-2_wp  !! default largest accepted increment
+  !> DE_MAX accepted (when not 0): smaller would make every host increment a cutback, larger
+  !> is not a small-strain increment
+  real(wp), parameter, public :: DE_MAX_MIN = 1.0e-6_wp, DE_MAX_MAX = 1.0_wp
 
   integer, parameter, public :: PROP_NAME_LEN = 8, PROP_UNIT_LEN = 16, PROP_DESC_LEN = 80
 
@@ -81,8 +84,8 @@ module hm_props
        'fabric rate lambda: d omega/omega = lambda deps_nn, 0 (off) to 1000', &
        'half-sphere directions: 7 13 19 25 43 55 73 85 97 151 175 217 295', &
        'initial isotropic pressure, compression positive (used if STRESS = 0), >= 0', &
-       'largest strain sub-increment, 0 selects the default 1e-4', &
-       'largest accepted strain increment (larger: cutback), 0 selects 0.05']
+       'largest strain sub-increment, 0 selects the default 1e-4; at least DE_MAX/10000', &
+       'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1']
 
   character(len=PROP_NAME_LEN), parameter :: hm_names(NPROPS_HMICRO) = [character(len=PROP_NAME_LEN) :: &
        'MODEL', 'KN', 'KT', 'PHI_G', 'ALPHA0', 'RG', 'NDIR', 'P0', 'DE_SUB', 'DE_MAX']
@@ -97,8 +100,8 @@ module hm_props
        'grain radius r_g: free contact length 2 r_g, layer thickness 2 r_g, > 0', &
        'number of hexagon directions over [0, pi), 4 to 720', &
        'initial isotropic pressure, compression positive (used if STRESS = 0), >= 0', &
-       'largest strain sub-increment, 0 selects the default 1e-2', &
-       'largest accepted strain increment (larger: cutback), 0 selects 0.05']
+       'largest strain sub-increment, 0 selects the default 1e-2; at least DE_MAX/10000', &
+       'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hm_params
@@ -134,7 +137,7 @@ module hm_props
   end type md_params
 
   public :: params_from_props, prop_name, prop_unit, prop_desc, nprops_of_model
-  public :: model_of_props, md_params_from_props
+  public :: model_of_props, md_params_from_props, de_sub_min_for
 
 contains
 
@@ -204,9 +207,9 @@ contains
     if (x < 4.0_wp .or. x > real(NDIR_MAX, wp)) return
     if (x /= real(nint(x), wp)) return
     bad = IP_P0;     if (props(IP_P0) < 0.0_wp) return
-    bad = IP_DE_SUB; if (props(IP_DE_SUB) < 0.0_wp) return
-    if (props(IP_DE_SUB) > 0.0_wp .and. props(IP_DE_SUB) < DE_SUB_MIN) return
-    bad = IP_DE_MAX; if (props(IP_DE_MAX) < 0.0_wp) return
+    bad = IP_DE_MAX; if (.not. de_max_ok(props(IP_DE_MAX))) return
+    bad = IP_DE_SUB
+    if (.not. substeps_ok(props(IP_DE_SUB), DE_SUB_DEFAULT, props(IP_DE_MAX))) return
     bad = 0
     status = HM_OK
 
@@ -237,7 +240,7 @@ contains
       return
     end if
     status = HM_ERR_BAD_MODEL
-    if (.not. ieee_is_finite(props(1))) return
+    if (.not. finite(props(1))) return
     if (props(1) == real(HM_MODEL_HMICRO, wp)) model = HM_MODEL_HMICRO
     if (props(1) == real(HM_MODEL_MICRODIR, wp)) model = HM_MODEL_MICRODIR
     if (model /= 0) status = HM_OK
@@ -262,7 +265,7 @@ contains
       return
     end if
     do i = 1, n
-      if (.not. ieee_is_finite(props(i))) then
+      if (.not. finite(props(i))) then
         status = HM_ERR_BAD_PARAMETER
         bad = i
         return
@@ -296,9 +299,9 @@ contains
     if (x /= real(nint(x), wp)) return
     if (sphere_rule_index(nint(x)) == 0) return
     bad = JP_P0;      if (props(JP_P0) < 0.0_wp) return
-    bad = JP_DE_SUB;  if (props(JP_DE_SUB) < 0.0_wp) return
-    if (props(JP_DE_SUB) > 0.0_wp .and. props(JP_DE_SUB) < DE_SUB_MIN) return
-    bad = JP_DE_MAX;  if (props(JP_DE_MAX) < 0.0_wp) return
+    bad = JP_DE_MAX;  if (.not. de_max_ok(props(JP_DE_MAX))) return
+    bad = JP_DE_SUB
+    if (.not. substeps_ok(props(JP_DE_SUB), MD_DE_SUB_DEFAULT, props(JP_DE_MAX))) return
     bad = 0
     status = HM_OK
 
@@ -317,5 +320,32 @@ contains
     par%de_max = props(JP_DE_MAX)
     if (par%de_max == 0.0_wp) par%de_max = DE_MAX_DEFAULT
   end subroutine md_params_from_props
+
+  !> DE_MAX as given: 0 (the default) or within [DE_MAX_MIN, DE_MAX_MAX].
+  pure logical function de_max_ok(x)
+    real(wp), intent(in) :: x  !! PROPS value of DE_MAX
+    de_max_ok = x == 0.0_wp .or. (x >= DE_MAX_MIN .and. x <= DE_MAX_MAX)
+  end function de_max_ok
+
+  !> Smallest DE_SUB accepted with a given DE_MAX (as given, 0 = default): an increment of
+  !> DE_MAX must not need more than MAX_SUB sub-increments, and never below DE_SUB_MIN.
+  pure real(wp) function de_sub_min_for(de_max)
+    real(wp), intent(in) :: de_max  !! PROPS value of DE_MAX (0: the default)
+    real(wp) :: dm
+    dm = de_max
+    if (dm == 0.0_wp) dm = DE_MAX_DEFAULT
+    de_sub_min_for = max(DE_SUB_MIN, dm*(1.0_wp - SUB_SLACK)/real(MAX_SUB, wp))
+  end function de_sub_min_for
+
+  !> DE_SUB as given (0 = the model's default) is honoured for every accepted increment.
+  pure logical function substeps_ok(x, default, de_max)
+    real(wp), intent(in) :: x        !! PROPS value of DE_SUB
+    real(wp), intent(in) :: default  !! the model's default DE_SUB
+    real(wp), intent(in) :: de_max   !! PROPS value of DE_MAX (0: the default)
+    real(wp) :: ds
+    ds = x
+    if (ds == 0.0_wp) ds = default
+    substeps_ok = x >= 0.0_wp .and. ds >= de_sub_min_for(de_max)
+  end function substeps_ok
 
 end module hm_props

@@ -40,7 +40,7 @@
 !> | 19 + 2*NDIR ..          | GT2_k       | stress | scaled tangential force along t2               |
 !> | 19 + 3*NDIR ..          | OMEGA_k     | -      | contact density relative to the initial one    |
 module hm_state
-  use hm_kinds, only: wp
+  use hm_kinds, only: wp, finite
   implicit none
   private
 
@@ -72,7 +72,11 @@ module hm_state
 
   public :: nstatv_hmicro, block_start, state_name
   public :: nstatv_microdir, md_block_start, md_state_name
-  public :: state_header_ok
+  public :: state_header_ok, hmodel_state_ok, microdir_state_ok
+
+  !> Tolerance on cos^2 + sin^2 = 1 of a stored opening angle (the update renormalises the
+  !> pair to round-off every call, so anything larger is a corrupt state).
+  real(wp), parameter :: UNIT_TOL = 1.0e-8_wp
 
 contains
 
@@ -148,5 +152,104 @@ contains
     state_header_ok = statev(IS_INIT) == 1.0_wp .and. statev(IS_MODEL) == real(model, wp) &
                       .and. statev(IS_NDIR) == real(ndir, wp)
   end function state_header_ok
+
+  !> Cheap invariants of an H-model state with `ndir` directions (header already checked),
+  !> one pass over the blocks: every (COSA, SINA) a unit pair with SINA > 0 (0 < alpha < pi),
+  !> lengths L1, L2 positive and finite, T1 finite, VOID_RATIO > -1, the fractions in [0, 1].
+  !> Zeroed blocks, blocks laid out for another NDIR under a valid header, NaN and Inf fail.
+  !> Returns the first bad STATEV index, 0 when the state is sound.
+  pure integer function hmodel_state_ok(statev, ndir) result(bad)
+    real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_hmicro(ndir) entries
+    integer, intent(in) :: ndir        !! number of directions
+    integer :: k, ic, is, it, i1, i2, nbad
+    real(wp) :: c, s
+    logical :: ok
+    bad = 0
+    ic = block_start(IB_COSA, ndir) - 1
+    is = block_start(IB_SINA, ndir) - 1
+    it = block_start(IB_T1, ndir) - 1
+    i1 = block_start(IB_L1, ndir) - 1
+    i2 = block_start(IB_L2, ndir) - 1
+    nbad = 0
+    do k = 1, ndir
+      c = statev(ic + k)
+      s = statev(is + k)
+      ok = abs(c*c + s*s - 1.0_wp) <= UNIT_TOL .and. s > 0.0_wp .and. finite(statev(it + k)) &
+           .and. statev(i1 + k) > 0.0_wp .and. statev(i1 + k) <= huge(1.0_wp) &
+           .and. statev(i2 + k) > 0.0_wp .and. statev(i2 + k) <= huge(1.0_wp)
+      nbad = nbad + merge(0, 1, ok)
+    end do
+    if (nbad > 0) then
+      ! the first offending entry, for the message (only on the way out)
+      do k = 1, ndir
+        c = statev(ic + k)
+        s = statev(is + k)
+        if (.not. abs(c*c + s*s - 1.0_wp) <= UNIT_TOL) bad = ic + k
+        if (bad == 0 .and. .not. s > 0.0_wp) bad = is + k
+        if (bad == 0 .and. .not. finite(statev(it + k))) bad = it + k
+        if (bad == 0 .and. .not. (statev(i1 + k) > 0.0_wp .and. finite(statev(i1 + k)))) bad = i1 + k
+        if (bad == 0 .and. .not. (statev(i2 + k) > 0.0_wp .and. finite(statev(i2 + k)))) bad = i2 + k
+        if (bad /= 0) return
+      end do
+    end if
+    if (.not. (statev(IS_VOID) > -1.0_wp .and. finite(statev(IS_VOID)))) bad = IS_VOID
+    if (.not. (statev(IS_FRAC_SLIDE) >= 0.0_wp .and. statev(IS_FRAC_SLIDE) <= 1.0_wp)) &
+      bad = IS_FRAC_SLIDE
+    if (.not. (statev(IS_FRAC_OPEN) >= 0.0_wp .and. statev(IS_FRAC_OPEN) <= 1.0_wp)) &
+      bad = IS_FRAC_OPEN
+    if (.not. (statev(IS_NSUB) >= 0.0_wp .and. finite(statev(IS_NSUB)))) bad = IS_NSUB
+  end function hmodel_state_ok
+
+  !> Cheap invariants of a microdirectional state with `ndir` directions (header already
+  !> checked): forces GN, GT1, GT2 finite, OMEGA non-negative and finite, the accumulated strain
+  !> finite, HAS_CONE 0 or 1 and the axis a unit vector when it is 1 (zero otherwise), NCONT
+  !> non-negative, the fractions in [0, 1]. Returns the first bad STATEV index, 0 when sound.
+  pure integer function microdir_state_ok(statev, ndir) result(bad)
+    real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_microdir(ndir) entries
+    integer, intent(in) :: ndir        !! number of directions
+    integer :: k, ign, it1, it2, iom, nbad, i
+    real(wp) :: a(3)
+    logical :: ok
+    bad = 0
+    ign = md_block_start(JB_GN, ndir) - 1
+    it1 = md_block_start(JB_GT1, ndir) - 1
+    it2 = md_block_start(JB_GT2, ndir) - 1
+    iom = md_block_start(JB_OMEGA, ndir) - 1
+    nbad = 0
+    do k = 1, ndir
+      ok = finite(statev(ign + k)) .and. finite(statev(it1 + k)) .and. finite(statev(it2 + k)) &
+           .and. statev(iom + k) >= 0.0_wp .and. statev(iom + k) <= huge(1.0_wp)
+      nbad = nbad + merge(0, 1, ok)
+    end do
+    if (nbad > 0) then
+      do k = 1, ndir
+        if (.not. finite(statev(ign + k))) bad = ign + k
+        if (bad == 0 .and. .not. finite(statev(it1 + k))) bad = it1 + k
+        if (bad == 0 .and. .not. finite(statev(it2 + k))) bad = it2 + k
+        if (bad == 0 .and. .not. (statev(iom + k) >= 0.0_wp .and. finite(statev(iom + k)))) &
+          bad = iom + k
+        if (bad /= 0) return
+      end do
+    end if
+    do i = JS_EPS, JS_EPS + 5
+      if (.not. finite(statev(i))) bad = i
+    end do
+    if (bad /= 0) return
+    a = statev(JS_AXIS:JS_AXIS + 2)
+    if (statev(JS_HAS_CONE) == 1.0_wp) then
+      if (.not. abs(a(1)**2 + a(2)**2 + a(3)**2 - 1.0_wp) <= UNIT_TOL) bad = JS_AXIS
+    else if (statev(JS_HAS_CONE) == 0.0_wp) then
+      if (.not. all(a == 0.0_wp)) bad = JS_AXIS
+    else
+      bad = JS_HAS_CONE
+    end if
+    if (.not. (statev(JS_NCONT) >= 0.0_wp .and. finite(statev(JS_NCONT)))) bad = JS_NCONT
+    do i = JS_FRAC_SLIDE, JS_FRAC_OPEN
+      if (.not. (statev(i) >= 0.0_wp .and. statev(i) <= 1.0_wp + UNIT_TOL)) bad = i
+    end do
+    if (.not. (statev(JS_FRAC_CONE) >= 0.0_wp .and. statev(JS_FRAC_CONE) <= 1.0_wp + UNIT_TOL)) &
+      bad = JS_FRAC_CONE
+    if (.not. (statev(JS_NSUB) >= 0.0_wp .and. finite(statev(JS_NSUB)))) bad = JS_NSUB
+  end function microdir_state_ok
 
 end module hm_state

@@ -22,6 +22,7 @@ module hm_status
   integer, parameter, public :: HM_ERR_INITIAL_STRESS = 26        !! initial stress not compressive
   integer, parameter, public :: HM_ERR_OUT_OF_PLANE = 27          !! 2D model given out-of-plane strain
   integer, parameter, public :: HM_ERR_STATE = 28                 !! STATEV inconsistent or corrupt
+  integer, parameter, public :: HM_ERR_STIFFNESS_RANGE = 29       !! overlaps not representable
 
   public :: hm_status_recoverable, hm_status_name
 
@@ -51,6 +52,7 @@ contains
     case (HM_ERR_INITIAL_STRESS); name = 'INITIAL_STRESS'
     case (HM_ERR_OUT_OF_PLANE); name = 'OUT_OF_PLANE'
     case (HM_ERR_STATE); name = 'STATE'
+    case (HM_ERR_STIFFNESS_RANGE); name = 'STIFFNESS_RANGE'
     case default; name = 'UNKNOWN'
     end select
   end function hm_status_name

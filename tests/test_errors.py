@@ -128,7 +128,7 @@ def test_fatal_error_prints_a_message_and_stops_the_host(capfd):
 
 
 def test_inadmissible_alpha0_says_what_range_works():
-    with pytest.raises(hmicro.InitialStateError, match=r"ALPHA0 must lie in \[ 41.83,  65.30\]"):
+    with pytest.raises(hmicro.InitialStateError, match=r"ALPHA0 must lie in \[41.83, 65.3\]"):
         hmicro.MaterialPoint(mat(alpha0=35.0), p0=200e3)
 
 

@@ -44,9 +44,10 @@ def test_anisotropic_initial_stress_is_reproduced():
 @pytest.mark.parametrize("alpha0, e_paper", [(60.0, 0.654), (42.8, 0.500)])
 def test_void_ratio_eq24(alpha0, e_paper):
     """Eq. 24, e = 4 sin a (1 + cos a)/pi - 1, at vanishing overlaps (p0 -> 0): 0.654 at
-    60 deg (the maximum), 0.500 at 42.8 deg (Table 2)."""
+    60 deg (the maximum), 0.500 at 42.8 deg (Table 2). p0 = 0.1 Pa: overlaps of about 1e-10
+    of the grain size, kn/(2 rg p0) = 5e9, near the largest the kernel accepts (1e10)."""
     mat = hmicro.HModel.paper_table2(alpha0=alpha0)
-    point = hmicro.MaterialPoint(mat, p0=1e-3)
+    point = hmicro.MaterialPoint(mat, p0=0.1)
     a = np.radians(alpha0)
     e24 = 4*np.sin(a)*(1 + np.cos(a))/np.pi - 1
     assert point.void_ratio == pytest.approx(e24, abs=1e-9)

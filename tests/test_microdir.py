@@ -242,12 +242,14 @@ def test_increment_size_independence(theta_e):
     """After a first increment, a second, non-proportional increment (|deps| = 5e-3) applied in
     one call or in 20 calls gives the same stress as a converged reference (DE_SUB = 1e-6) to
     5e-4 of the stress; the error of sub-increment integration is first order: DE_SUB = 1e-5
-    is at least 5 times closer to the reference than the default 1e-4."""
+    is at least 5 times closer to the reference than the default 1e-4. (DE_MAX = 1e-2: a
+    DE_SUB of 1e-6 is accepted only where an increment of DE_MAX needs at most 10000
+    sub-increments.)"""
     first = np.array([-1e-2, 3e-3, 2e-3, 1e-3, 0, 0])
     second = np.array([-4e-3, -1e-3, 3e-3, -2e-3, 2e-3, 1e-3])
     out = []
     for n, de_sub in ((1, 0.0), (20, 0.0), (1, 1e-5), (1, 1e-6)):
-        pt = hmicro.MaterialPoint(material(de_sub=de_sub, theta_e=theta_e))
+        pt = hmicro.MaterialPoint(material(de_sub=de_sub, de_max=1e-2, theta_e=theta_e))
         for _ in range(10):
             pt.update(first/10)
         for _ in range(n):

@@ -63,6 +63,7 @@ _CLASS_OF = {
     "NSTATV": ConfigurationError,
     "NTENS": ConfigurationError,
     "OUT_OF_PLANE": ConfigurationError,
+    "STIFFNESS_RANGE": ConfigurationError,
     "INADMISSIBLE_INITIAL": InitialStateError,
     "INITIAL_STRESS": InitialStateError,
     "STATE": StateError,
