@@ -293,7 +293,7 @@ contains
       end if
       call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
     else
-      bad = hmodel_state_ok(statev, par%ndir)
+      bad = hmodel_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp))
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
@@ -563,7 +563,8 @@ contains
         ndir = nint(prop(props, IP_NDIR))
         msg = 'STATEV is corrupt: STATEV('//num(info(2))//') = '//trim(state_name(i, ndir))// &
               ' = '//num(info(3), 6)//' breaks an invariant of the state (COSA^2 + SINA^2 = 1, '// &
-              'SINA > 0, L1 > 0, L2 > 0, T1 finite, VOID_RATIO > -1, fractions in [0, 1]); '// &
+              'SINA > 0, L1 > 0, L2 > 0, |T1| <= tan(PHI_G) KN 2 RG, VOID_RATIO > -1, fractions in '// &
+              '[0, 1]); '// &
               'the state was not made by this model, or was overwritten'
       end if
     case default

@@ -32,7 +32,8 @@
 !> on THETA_E and on the axis instead of jumping as directions cross the boundary.
 module hm_microdir
   use hm_kinds, only: wp
-  use hm_status, only: HM_OK, HM_ERR_INADMISSIBLE_INITIAL, HM_ERR_INITIAL_STRESS
+  use hm_status, only: HM_OK, HM_ERR_INADMISSIBLE_INITIAL, HM_ERR_INITIAL_STRESS, &
+                       HM_ERR_NO_CONVERGENCE
   use hm_props, only: md_params, HM_MODEL_MICRODIR
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, JS_NCONT, JS_FRAC_SLIDE, JS_FRAC_OPEN, JS_NSUB, &
                       JS_FRAC_CONE, JS_EPS, JS_AXIS, JS_HAS_CONE, JB_GN, JB_GT1, JB_GT2, JB_OMEGA, &
@@ -302,14 +303,19 @@ contains
     real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
     real(wp), intent(out) :: sig(6)          !! new stress, compression positive
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
-    integer, intent(out) :: status           !! HM_OK
-    real(wp), intent(out) :: info(4)         !! unused (0)
+    integer, intent(out) :: status           !! HM_OK (HM_ERR_NO_CONVERGENCE: no memory)
+    real(wp), intent(out) :: info(4)         !! 0 (info(4) = 1: the allocation failed)
 
     type(contact_params) :: cp
     real(wp) :: n(3, par%ndir), t1(3, par%ndir), t2(3, par%ndir), w(par%ndir)
-    real(wp) :: z(3, par%ndir), om(par%ndir), jz(3, 3, par%ndir), jom(3, par%ndir)
-    real(wp) :: jx(3, 6, par%ndir), jomx(6, par%ndir), fr(par%ndir)
-    real(wp) :: dv(3, par%ndir), ef(par%ndir), clo(par%ndir), chi(par%ndir), qa(6, 3, par%ndir)
+    real(wp) :: z(3, par%ndir), om(par%ndir), jom(3, par%ndir)
+    real(wp) :: fr(par%ndir)
+    real(wp) :: dv(3, par%ndir), ef(par%ndir), clo(par%ndir), chi(par%ndir)
+    ! the largest per-direction arrays (51 values a direction, 120 KiB at NDIR = 295) on the
+    ! heap: the stack of a host thread stays small (one allocation is negligible beside the
+    ! per-direction work of this model)
+    real(wp), allocatable :: jz(:, :, :), jx(:, :, :), jomx(:, :), qa(:, :, :)
+    integer :: ierr
     integer :: reg(par%ndir)
     logical :: hasx(par%ndir), has
     real(wp) :: q(6, 3), eps(6), axis(3), rm, znew(3), dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
@@ -318,7 +324,15 @@ contains
     integer :: nd, m, j, k, i, ign, it1, it2, iom
 
     info = 0.0_wp
+    sig = 0.0_wp
+    ddsdde = 0.0_wp
     nd = par%ndir
+    allocate (jz(3, 3, nd), jx(3, 6, nd), jomx(6, nd), qa(6, 3, nd), stat=ierr)
+    if (ierr /= 0) then
+      status = HM_ERR_NO_CONVERGENCE
+      info(4) = 1.0_wp
+      return
+    end if
     cp = contact_constants(par)
     call sphere_rule(nd, n, t1, t2, w)
     m = microdir_substeps(par, deps)

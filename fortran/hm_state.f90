@@ -155,12 +155,15 @@ contains
 
   !> Cheap invariants of an H-model state with `ndir` directions (header already checked),
   !> one pass over the blocks: every (COSA, SINA) a unit pair with SINA > 0 (0 < alpha < pi),
-  !> lengths L1, L2 positive and finite, T1 finite, VOID_RATIO > -1, the fractions in [0, 1].
+  !> lengths L1, L2 positive and finite, |T1| <= tmax (the Coulomb limit at the largest normal
+  !> force a closed contact can carry, tan(phi_g) kn 2 rg), VOID_RATIO > -1, the fractions in
+  !> [0, 1].
   !> Zeroed blocks, blocks laid out for another NDIR under a valid header, NaN and Inf fail.
   !> Returns the first bad STATEV index, 0 when the state is sound.
-  pure integer function hmodel_state_ok(statev, ndir) result(bad)
+  pure integer function hmodel_state_ok(statev, ndir, tmax) result(bad)
     real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_hmicro(ndir) entries
     integer, intent(in) :: ndir        !! number of directions
+    real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
     integer :: k, ic, is, it, i1, i2, nbad
     real(wp) :: c, s
     logical :: ok
@@ -174,7 +177,7 @@ contains
     do k = 1, ndir
       c = statev(ic + k)
       s = statev(is + k)
-      ok = abs(c*c + s*s - 1.0_wp) <= UNIT_TOL .and. s > 0.0_wp .and. finite(statev(it + k)) &
+      ok = abs(c*c + s*s - 1.0_wp) <= UNIT_TOL .and. s > 0.0_wp .and. abs(statev(it + k)) <= tmax &
            .and. statev(i1 + k) > 0.0_wp .and. statev(i1 + k) <= huge(1.0_wp) &
            .and. statev(i2 + k) > 0.0_wp .and. statev(i2 + k) <= huge(1.0_wp)
       nbad = nbad + merge(0, 1, ok)
@@ -186,7 +189,7 @@ contains
         s = statev(is + k)
         if (.not. abs(c*c + s*s - 1.0_wp) <= UNIT_TOL) bad = ic + k
         if (bad == 0 .and. .not. s > 0.0_wp) bad = is + k
-        if (bad == 0 .and. .not. finite(statev(it + k))) bad = it + k
+        if (bad == 0 .and. .not. abs(statev(it + k)) <= tmax) bad = it + k
         if (bad == 0 .and. .not. (statev(i1 + k) > 0.0_wp .and. finite(statev(i1 + k)))) bad = i1 + k
         if (bad == 0 .and. .not. (statev(i2 + k) > 0.0_wp .and. finite(statev(i2 + k)))) bad = i2 + k
         if (bad /= 0) return

@@ -45,3 +45,24 @@ def test_concurrent_threads_match_sequential_bit_for_bit(threads_exe, material, 
     res = subprocess.run([str(threads_exe)], input=stdin + "\n", capture_output=True, text=True,
                          timeout=300)
     assert res.returncode == 0 and res.stdout.startswith("OK"), res.stdout + res.stderr
+
+
+# The largest direction count of each model, in threads with a 256 KiB stack (the kernel needs
+# far less, docs/hosts/c.md gives the measured figure; musl's default is 128 KiB), with a STATEV
+# two million entries longer than needed: the extra entries are left as they were (a marker the
+# harness checks) and cost no stack.
+@pytest.mark.parametrize("material, ntens", [
+    (hmicro.HModel.paper_table2(ndir=720), 4),
+    (hmicro.MicroDirectional.paper_table1(ndir=295), 6),
+], ids=["hmodel_720", "microdir_295"])
+def test_small_stack_threads_at_the_largest_ndir(threads_exe, material, ntens):
+    """8 threads with 256 KiB stacks, NSTATV = needed + 2,000,000: no crash, every thread's
+    stress bit-identical to the sequential run, the extra STATEV entries untouched."""
+    p0 = 200e3 if ntens == 4 else 109e3
+    nstatv = material.nstatv + 2_000_000
+    stdin = " ".join([str(len(material.props))] + [repr(float(x)) for x in material.props]
+                     + [str(ntens), str(nstatv), repr(p0), "8", "60", "1", "256"])
+    res = subprocess.run([str(threads_exe)], input=stdin + "\n", capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0 and res.stdout.startswith("OK"), \
+        f"exit {res.returncode}: {res.stdout}{res.stderr}"

@@ -4,7 +4,12 @@
  * bit, those of the same paths run one thread after another. Any shared mutable state in the
  * kernel (SAVE, module variables, static buffers) would make them differ.
  *
- * stdin: nprops, props..., ntens, nstatv, p0, nthreads, ncalls, nrepeat
+ * The concurrent threads get a stack of stack_kib KiB (0: the system's default), so that the
+ * kernel's stack use can be checked against small thread stacks (musl's default is 128 KiB).
+ * nstatv may exceed what the model needs: the extra entries must be left untouched (they are
+ * filled with a marker and checked).
+ *
+ * stdin: nprops, props..., ntens, nstatv, p0, nthreads, ncalls, nrepeat [, stack_kib]
  * stdout: "OK <max relative difference>" or "MISMATCH ..." (exit 1). */
 #include <math.h>
 #include <pthread.h>
@@ -14,8 +19,10 @@
 
 #include "hmicro.h"
 
+#define MARKER 12345.678
+
 typedef struct {
-  int id, ntens, nstatv, nprops, ncalls;
+  int id, ntens, nstatv, nprops, ncalls, nneed;
   const double *props;
   double p0;
   double stress[6];
@@ -28,6 +35,7 @@ static void *run(void *arg) {
   double *statev = calloc((size_t)j->nstatv, sizeof(double));
   double ddsdde[36], dstran[6] = {0}, info[4];
   int nsub = 0, k;
+  for (k = j->nneed; k < j->nstatv; k++) statev[k] = MARKER;
   for (k = 0; k < j->ntens; k++) j->stress[k] = (k < 3) ? -j->p0 : 0.0;
   /* a different path per thread: compression with lateral expansion and shear, unloading in
      the last quarter */
@@ -45,12 +53,16 @@ static void *run(void *arg) {
                   &j->status, info);
     if (j->status != 0) break;
   }
+  for (k = j->nneed; k < j->nstatv; k++)
+    if (statev[k] != MARKER) j->status = -1;
   free(statev);
   return NULL;
 }
 
 int main(void) {
-  int nprops, ntens, nstatv, nthreads, ncalls, nrepeat, i, t, r, k;
+  int nprops, ntens, nstatv, nthreads, ncalls, nrepeat, i, t, r, k, stack_kib = 0, nneed;
+  int st0;
+  pthread_attr_t attr;
   double p0, props[32], ref[64][6], worst = 0.0;
   if (scanf("%d", &nprops) != 1 || nprops > 32) return 2;
   for (i = 0; i < nprops; i++)
@@ -58,11 +70,16 @@ int main(void) {
   if (scanf("%d %d %lf %d %d %d", &ntens, &nstatv, &p0, &nthreads, &ncalls, &nrepeat) != 6 ||
       nthreads > 64)
     return 2;
+  if (scanf("%d", &stack_kib) != 1) stack_kib = 0;
+  hmicro_nstatv(props, nprops, &nneed, &st0);
+  if (st0 != 0 || nneed > nstatv) return 2;
+  pthread_attr_init(&attr);
+  if (stack_kib > 0 && pthread_attr_setstacksize(&attr, (size_t)stack_kib * 1024) != 0) return 2;
   job_t jobs[64];
   pthread_t th[64];
   /* reference: one thread after the other */
   for (t = 0; t < nthreads; t++) {
-    job_t j = {t, ntens, nstatv, nprops, ncalls, props, p0, {0}, 0, NULL};
+    job_t j = {t, ntens, nstatv, nprops, ncalls, nneed, props, p0, {0}, 0, NULL};
     run(&j);
     if (j.status != 0) {
       printf("STATUS %d in thread %d (sequential)\n", j.status, t);
@@ -74,9 +91,9 @@ int main(void) {
     pthread_barrier_t barrier;
     pthread_barrier_init(&barrier, NULL, (unsigned)nthreads);
     for (t = 0; t < nthreads; t++) {
-      job_t j = {t, ntens, nstatv, nprops, ncalls, props, p0, {0}, 0, &barrier};
+      job_t j = {t, ntens, nstatv, nprops, ncalls, nneed, props, p0, {0}, 0, &barrier};
       jobs[t] = j;
-      pthread_create(&th[t], NULL, run, &jobs[t]);
+      if (pthread_create(&th[t], &attr, run, &jobs[t]) != 0) return 2;
     }
     for (t = 0; t < nthreads; t++) pthread_join(th[t], NULL);
     pthread_barrier_destroy(&barrier);
