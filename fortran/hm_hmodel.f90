@@ -182,11 +182,11 @@ contains
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix
     real(wp) :: ben(CHUNK), bet(CHUNK), bc(CHUNK), bs(CHUNK)
     real(wp) :: bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
+    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ba1(2, CHUNK), ba2(2, CHUNK), bav(2, CHUNK)
     integer :: breg(CHUNK), k0, nk
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
     type(love_sums) :: acc
-    real(wp) :: asum, zs(9), zt(13), chk
+    real(wp) :: asum, zs(9), zt(13), chk, chk4(4)
     integer :: nslide, nopen
     integer :: n, m, k, j, i, ic, is, it, il1, il2
     logical :: ok
@@ -242,17 +242,19 @@ contains
           nopen = nopen + merge(1, 0, breg(i) == REGIME_OPEN)
           nslide = nslide + abs(merge(breg(i), 0, breg(i) /= REGIME_OPEN))
           ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
-          a1(1) = -bds1(1, i)*l1n(k)
-          a1(2) = -bds1(2, i)*l2n(k)
-          a2(1) = -bds2(1, i)*l1n(k)
-          a2(2) = -bds2(2, i)*l2n(k)
-          av(1) = -bdv(1, i)*l1n(k)
-          av(2) = -bdv(2, i)*l2n(k)
-          call love_add(zs, zt, w(k), pn(:, k), bs1(i), bs2(i), bv(i), a1, a2, av)
+          ba1(1, i) = -bds1(1, i)*l1n(k)
+          ba1(2, i) = -bds1(2, i)*l2n(k)
+          ba2(1, i) = -bds2(1, i)*l1n(k)
+          ba2(2, i) = -bds2(2, i)*l2n(k)
+          bav(1, i) = -bdv(1, i)*l1n(k)
+          bav(2, i) = -bdv(2, i)*l2n(k)
         end do
+        call love_chunk(zs, zt, nk, w(k0:), pn(:, k0:), bs1, bs2, bv, ba1, ba2, bav)
       end do
     else
-      do k = 1, n
+      do k0 = 1, n, CHUNK
+      nk = min(CHUNK, n - k0 + 1)
+      do k = k0, k0 + nk - 1
         en = pn(1, k)*deps(1) + pn(2, k)*deps(2) + pn(3, k)*deps(3)   ! n.deps.n
         et = tr - en                                                  ! t.deps.t
         e1 = expm_small(-en*rm)
@@ -311,7 +313,15 @@ contains
         else if (r%regime /= REGIME_STICK) then
           nslide = nslide + 1
         end if
-        call love_add(zs, zt, w(k), pn(:, k), r%s1, r%s2, r%v, a1, a2, av)
+        i = k - k0 + 1
+        bs1(i) = r%s1
+        bs2(i) = r%s2
+        bv(i) = r%v
+        ba1(:, i) = a1
+        ba2(:, i) = a2
+        bav(:, i) = av
+      end do
+      call love_chunk(zs, zt, nk, w(k0:), pn(:, k0:), bs1, bs2, bv, ba1, ba2, bav)
       end do
     end if
 
@@ -345,10 +355,15 @@ contains
 
     ! Commit only a finite update: one sum over the new state (a sum of finite numbers of
     ! this size is finite; NaN and Inf propagate), the stress, the tangent and the volume.
-    chk = asum + sum(sig) + sum(ddsdde)
-    do k = 1, n
-      chk = chk + (cn(k) + sn(k)) + (tn(k) + l1n(k) + l2n(k))
+    ! (four independent partial sums, so that the loop vectorises)
+    chk4 = 0.0_wp
+    do k = 1, n - 3, 4
+      chk4 = chk4 + ((cn(k:k + 3) + sn(k:k + 3)) + (tn(k:k + 3) + l1n(k:k + 3) + l2n(k:k + 3)))
     end do
+    do k = 4*(n/4) + 1, n
+      chk4(1) = chk4(1) + ((cn(k) + sn(k)) + (tn(k) + l1n(k) + l2n(k)))
+    end do
+    chk = asum + sum(sig) + sum(ddsdde) + ((chk4(1) + chk4(2)) + (chk4(3) + chk4(4)))
     if (.not. (finite(chk) .and. acc%vsum > 0.0_wp)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
@@ -370,45 +385,57 @@ contains
 
   end subroutine hmodel_update
 
-  !> Add hexagon k to the running sums of the Love average and of its tangent (Eq. 21), with
-  !> t(x)t = I - n(x)n, I = (1, 1, 0): sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I,
-  !> and likewise for the tangent. zs: stress and volume sums, zt: tangent sums; (a1, a2, av)
-  !> = d(v s1, v s2, v)/d(en, et) of the hexagon.
-  pure subroutine love_add(zs, zt, wk, p, s1, s2, v, a1, a2, av)
+  !> Add a batch of nk hexagons to the running sums of the Love average and of its tangent
+  !> (Eq. 21), in direction order, with t(x)t = I - n(x)n, I = (1, 1, 0):
+  !> sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I, and likewise for the tangent.
+  !> zs: stress and volume sums, zt: tangent sums; (a1, a2, av) = d(v s1, v s2, v)/d(en, et)
+  !> of each hexagon. Two loops, each with few enough running sums to stay in registers.
+  pure subroutine love_chunk(zs, zt, nk, w, p, s1, s2, v, a1, a2, av)
     real(wp), intent(inout) :: zs(9), zt(13)  !! running sums
-    real(wp), intent(in) :: wk                !! quadrature weight of the direction (-)
-    real(wp), intent(in) :: p(3)              !! n(x)n in Voigt form (11, 22, 12)
-    real(wp), intent(in) :: s1, s2, v         !! Love moments v s1, v s2 and volume v
-    real(wp), intent(in) :: a1(2), a2(2), av(2)  !! their d / d(en, et)
-    real(wp) :: x, y, b
-    x = wk*(s1 - s2)
-    y = wk*(av(1) - av(2))
-    zs(1) = zs(1) + x*p(1)
-    zs(2) = zs(2) + x*p(2)
-    zs(3) = zs(3) + x*p(3)
-    zs(4) = zs(4) + wk*s2
-    zs(5) = zs(5) + wk*v
-    zs(6) = zs(6) + y*p(1)
-    zs(7) = zs(7) + y*p(2)
-    zs(8) = zs(8) + y*p(3)
-    zs(9) = zs(9) + wk*av(2)
-    b = wk*(a1(1) - a1(2) - a2(1) + a2(2))
-    x = wk*(a1(2) - a2(2))
-    y = wk*(a2(1) - a2(2))
-    zt(1) = zt(1) + b*p(1)*p(1)
-    zt(2) = zt(2) + b*p(2)*p(1)
-    zt(3) = zt(3) + b*p(3)*p(1)
-    zt(4) = zt(4) + b*p(2)*p(2)
-    zt(5) = zt(5) + b*p(3)*p(2)
-    zt(6) = zt(6) + b*p(3)*p(3)
-    zt(7) = zt(7) + x*p(1)
-    zt(8) = zt(8) + x*p(2)
-    zt(9) = zt(9) + x*p(3)
-    zt(10) = zt(10) + y*p(1)
-    zt(11) = zt(11) + y*p(2)
-    zt(12) = zt(12) + y*p(3)
-    zt(13) = zt(13) + wk*a2(2)
-  end subroutine love_add
+    integer, intent(in) :: nk                 !! hexagons in the batch
+    real(wp), intent(in) :: w(:)              !! quadrature weights from the batch's first (-)
+    real(wp), intent(in) :: p(:, :)           !! n(x)n in Voigt form (11, 22, 12), likewise
+    real(wp), intent(in) :: s1(:), s2(:), v(:)   !! Love moments v s1, v s2 and volumes
+    real(wp), intent(in) :: a1(:, :), a2(:, :), av(:, :)  !! their d / d(en, et)
+    real(wp) :: x, y, b, wk, p1, p2, p3
+    integer :: k
+    do k = 1, nk
+      wk = w(k)
+      x = wk*(s1(k) - s2(k))
+      y = wk*(av(1, k) - av(2, k))
+      zs(1) = zs(1) + x*p(1, k)
+      zs(2) = zs(2) + x*p(2, k)
+      zs(3) = zs(3) + x*p(3, k)
+      zs(4) = zs(4) + wk*s2(k)
+      zs(5) = zs(5) + wk*v(k)
+      zs(6) = zs(6) + y*p(1, k)
+      zs(7) = zs(7) + y*p(2, k)
+      zs(8) = zs(8) + y*p(3, k)
+      zs(9) = zs(9) + wk*av(2, k)
+    end do
+    do k = 1, nk
+      wk = w(k)
+      p1 = p(1, k)
+      p2 = p(2, k)
+      p3 = p(3, k)
+      b = wk*(a1(1, k) - a1(2, k) - a2(1, k) + a2(2, k))
+      x = wk*(a1(2, k) - a2(2, k))
+      y = wk*(a2(1, k) - a2(2, k))
+      zt(1) = zt(1) + b*p1*p1
+      zt(2) = zt(2) + b*p2*p1
+      zt(3) = zt(3) + b*p3*p1
+      zt(4) = zt(4) + b*p2*p2
+      zt(5) = zt(5) + b*p3*p2
+      zt(6) = zt(6) + b*p3*p3
+      zt(7) = zt(7) + x*p1
+      zt(8) = zt(8) + x*p2
+      zt(9) = zt(9) + x*p3
+      zt(10) = zt(10) + y*p1
+      zt(11) = zt(11) + y*p2
+      zt(12) = zt(12) + y*p3
+      zt(13) = zt(13) + wk*a2(2, k)
+    end do
+  end subroutine love_chunk
 
 
 

@@ -166,7 +166,6 @@ contains
     real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
     integer :: k, ic, is, it, i1, i2, nbad
     real(wp) :: c, s
-    logical :: ok
     bad = 0
     ic = block_start(IB_COSA, ndir) - 1
     is = block_start(IB_SINA, ndir) - 1
@@ -174,13 +173,17 @@ contains
     i1 = block_start(IB_L1, ndir) - 1
     i2 = block_start(IB_L2, ndir) - 1
     nbad = 0
+    ! branch-free (one select per test, so that the loop vectorises); every test is written
+    ! so that NaN fails it
+    ! NaN in c, s or T1 fails its own test; NaN or Inf in a length makes L1 + L2 non-finite
+    ! (min() need not see a NaN)
     do k = 1, ndir
       c = statev(ic + k)
       s = statev(is + k)
-      ok = abs(c*c + s*s - 1.0_wp) <= UNIT_TOL .and. s > 0.0_wp .and. abs(statev(it + k)) <= tmax &
-           .and. statev(i1 + k) > 0.0_wp .and. statev(i1 + k) <= huge(1.0_wp) &
-           .and. statev(i2 + k) > 0.0_wp .and. statev(i2 + k) <= huge(1.0_wp)
-      nbad = nbad + merge(0, 1, ok)
+      nbad = nbad + merge(0, 1, abs(c*c + s*s - 1.0_wp) <= UNIT_TOL) &
+             + merge(0, 1, min(s, statev(i1 + k), statev(i2 + k)) > 0.0_wp) &
+             + merge(0, 1, abs(statev(it + k)) <= tmax) &
+             + merge(0, 1, statev(i1 + k) + statev(i2 + k) <= huge(c))
     end do
     if (nbad > 0) then
       ! the first offending entry, for the message (only on the way out)
@@ -212,7 +215,6 @@ contains
     integer, intent(in) :: ndir        !! number of directions
     integer :: k, ign, it1, it2, iom, nbad, i
     real(wp) :: a(3)
-    logical :: ok
     bad = 0
     ign = md_block_start(JB_GN, ndir) - 1
     it1 = md_block_start(JB_GT1, ndir) - 1
@@ -220,9 +222,10 @@ contains
     iom = md_block_start(JB_OMEGA, ndir) - 1
     nbad = 0
     do k = 1, ndir
-      ok = finite(statev(ign + k)) .and. finite(statev(it1 + k)) .and. finite(statev(it2 + k)) &
-           .and. statev(iom + k) >= 0.0_wp .and. statev(iom + k) <= huge(1.0_wp)
-      nbad = nbad + merge(0, 1, ok)
+      nbad = nbad + merge(0, 1, abs(statev(ign + k)) <= huge(1.0_wp)) &
+             + merge(0, 1, abs(statev(it1 + k)) <= huge(1.0_wp)) &
+             + merge(0, 1, abs(statev(it2 + k)) <= huge(1.0_wp)) &
+             + merge(0, 1, statev(iom + k) >= 0.0_wp) + merge(0, 1, statev(iom + k) <= huge(1.0_wp))
     end do
     if (nbad > 0) then
       do k = 1, ndir
