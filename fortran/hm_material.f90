@@ -568,7 +568,8 @@ contains
               'the state was not made by this model, or was overwritten'
       end if
     case default
-      msg = 'STATEV contains NaN or Inf: the state is corrupt'
+      msg = 'STATEV does not hold an initialised state of this model and NDIR, or is '// &
+            'corrupt; start from zero state variables'
     end select
   end function state_message
 

@@ -139,7 +139,7 @@ def test_corrupt_hmodel_state_is_refused(label):
     ddsdde, nsub, status, info = _kernel.hm_update(p.stress.copy(), bad.copy(), d,
                                                    p.material.props, 3, 1)
     with pytest.raises(hmicro.StateError, match=r"STATEV is corrupt: STATEV\(\d+\) = \w+ = |"
-                                                r"STATEV contains NaN"):
+                                                r"STATEV does not hold"):
         hmicro._kernelapi.check(status, info, p.material.props)
 
 
