@@ -50,7 +50,8 @@ contains
     hmodel_substeps = max(1, ceiling(min(real(MAX_SUB, wp), emax/par%de_sub*(1.0_wp - 1.0e-9_wp))))
   end function hmodel_substeps
 
-  !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form, MODEL_NOTES):
+  !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form,
+  !> docs/hmodel.md#initial-state):
   !> (sin^2 a - cos^2 a - cos(a)/2) / (2 sin a cos a + sin(a)/2).
   pure real(wp) function isotropic_ratio(alpha)
     real(wp), intent(in) :: alpha  !! opening angle (rad)

@@ -1,15 +1,22 @@
 /*
- * hmicro.h - C interface of the hmicro kernel (H-microdirectional model of Nicot & Darve).
+ * hmicro.h - C interface of the hmicro kernel (the micromechanical models of Nicot & Darve).
  *
  * Link with the shared library shipped in the Python package:
  *   gcc -I"$(python -c 'import hmicro; print(hmicro.include_path())')" prog.c \
  *       "$(python -c 'import hmicro; print(hmicro.library_path())')" -Wl,-rpath,<its dir>
  *
  * Conventions (those of an Abaqus UMAT): tension positive; Voigt order 11, 22, 33, 12
- * (ntens = 4, plane strain) or 11, 22, 33, 12, 13, 23 (ntens = 6, plane strain expanded to
- * 3D: the out-of-plane increments 33, 13, 23 must be zero); engineering shear strains;
+ * (ntens = 4) or 11, 22, 33, 12, 13, 23 (ntens = 6); engineering shear strains;
  * DDSDDE column-major (Fortran order). PROPS and STATEV layouts: docs/hosts/c.md, or
  * `hmicro layout --markdown`.
+ *
+ * What ntens means depends on PROPS(1), the model:
+ *   MODEL = 1 (H-microdirectional, 2D): plane strain. ntens = 4, or ntens = 6 for plane-strain
+ *     elements that the host expands to 3D; with ntens = 6 the out-of-plane increments 33, 13
+ *     and 23 must be zero (status HMICRO_ERR_OUT_OF_PLANE otherwise). Plane stress is refused.
+ *   MODEL = 2 (microdirectional, 3D): ntens = 6 is a full 3D state and every component of the
+ *     increment may be non-zero; ntens = 4 (11, 22, 33, 12) serves plane-strain and
+ *     axisymmetric elements, where the 13 and 23 strains vanish by symmetry.
  *
  * Every entry is re-entrant (no global state) and may be called from several threads.
  * Status codes: 0 = ok; 10..19 = recoverable (increment refused, stress and state unchanged:

@@ -56,8 +56,8 @@ def test_void_ratio_eq24(alpha0, e_paper):
 
 def test_alpha0_range_matches_the_closed_form():
     """The admissible ALPHA0 range under isotropic stress bounds |T1|/N1 by tan(phi_g):
-    just inside it initialises, just outside it is refused (MODEL_NOTES: about 42 deg for
-    phi_g = 20 deg)."""
+    just inside it initialises, just outside it is refused (docs/hmodel.md#initial-state:
+    41.83 deg for phi_g = 20 deg)."""
     amin, amax = hmicro.HModel.paper_table2().alpha0_range()
     assert 41.5 < amin < 42.5
     hmicro.MaterialPoint(hmicro.HModel.paper_table2(alpha0=amin + 0.01), p0=200e3)

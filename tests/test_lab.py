@@ -1,5 +1,6 @@
 """The standard lab tests of hmicro.lab: the paper's features for Table 2 (36 directions:
-the peak friction angle changes by less than 0.3 deg between 36 and 720, MODEL_NOTES)."""
+the peak friction angle changes by less than 0.1 deg between 36 and 720,
+docs/hmodel.md#direction-count)."""
 import numpy as np
 import pytest
 

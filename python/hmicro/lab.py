@@ -1,7 +1,7 @@
 """The standard laboratory tests on one material point, as driver steps.
 
 Every test starts from the isotropic state ``p0`` (compression positive; the kernel's
-closed-form initial state, MODEL_NOTES "Initial state") and returns a :class:`~hmicro.Result`
+closed-form initial state, docs/hmodel.md#initial-state) and returns a :class:`~hmicro.Result`
 whose ``meta["test"]`` records the test and its parameters. Strains and stresses are in the
 soil convention (compression positive).
 

@@ -241,9 +241,9 @@ def table_markdown(pr: PaperRuns) -> str:
         "",
         "Notes",
         "",
-        "a. The paper gives no grain size; rg sets kn/(p rg) and hence the peak (MODEL_NOTES, "
-        "length scale). With rg = 1 mm the peak is slightly earlier and 1 deg higher than the "
-        "paper's.",
+        "a. The paper gives no grain size; rg sets kn/(p rg) and hence the peak "
+        "(docs/hmodel.md#length-scale). With rg = 1 mm the peak is slightly earlier and 1 deg "
+        "higher than the paper's.",
         "b. Our drained compression softens without a residual plateau: after the peak, more and "
         "more hexagons along the lateral (extension) direction open and carry no force "
         f"({100*n['open_50']:.0f} % open at 50 % axial strain), and the strength keeps falling. "
@@ -263,7 +263,8 @@ def table_markdown(pr: PaperRuns) -> str:
         "opening rule as in b; an independent NumPy check of the model gave the same -0.7 p0. "
         "The extension branch is also softer from the first increment (initial slope ratio "
         f"{n['initial_slope_ratio']:.2f}): at alpha0 = 42.8 deg the contacts are 91 % "
-        "mobilised (MODEL_NOTES) and the response is incrementally nonlinear from the start.",
+        "mobilised (docs/hmodel.md#initial-state) and the response is incrementally "
+        "nonlinear from the start.",
         "d. Critical R is the largest R whose conjugate stress s1 + R s2 peaks within the path "
         "(bisection); it depends on how far the paths go, which the paper does not say: "
         f"{n['critical_R_5']:.2f} for paths to 5 % and {n['critical_R_10']:.2f} for paths to "
