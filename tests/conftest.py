@@ -32,6 +32,6 @@ def drained_biaxial_states(material, p0, axial_strain, steps, ntens=4):
 
 def loaded_point(material, p0=200e3, axial_strain=0.01, steps=100):
     """A point after a drained biaxial compression to `axial_strain` (sliding contacts)."""
-    for point in drained_biaxial_states(material, p0, axial_strain, steps):
+    for point in drained_biaxial_states(material, p0, axial_strain, steps):  # noqa: B007
         pass
     return point

@@ -1,7 +1,7 @@
 """Section 2 of the paper reproduced (microdirectional model, Table 1; quick mode: a fifth of
 the increments): the features the paper states, with physical tolerances; the liquefaction
-the paper reports for a large cone is a documented difference (docs/microdir.md, note j)."""
-import numpy as np
+the paper reports for a large cone is a documented difference
+(docs/microdir.md#undrained-liquefaction, docs/paper.md note j)."""
 import pytest
 
 from hmicro import paper, plotting

@@ -85,7 +85,7 @@ out.append("""!> Direction rules for the half sphere, as data (points and weight
 !>
 !> | NDIR (half sphere) | full Lebedev rule | degree |
 !> |--------------------|-------------------|--------|""")
-for (d, n, w) in rules:
+for (d, _n, w) in rules:
     out.append(f"!> | {len(w):18d} | {2*len(w):17d} | {d:6d} |")
 out.append("""module hm_sphere
   use hm_kinds, only: wp
@@ -128,7 +128,7 @@ for (d, n, w) in rules:
     for c, name in enumerate("XYZ"):
         out += arr(f"B{name}{tag}", tb[:, c])
 cases = []
-for (d, n, w) in rules:
+for (_d, _n, w) in rules:
     tag = f"{len(w):03d}"
     cases.append(f"    case ({len(w)})\n      n(1, :) = X{tag}\n      n(2, :) = Y{tag}\n"
                  f"      n(3, :) = Z{tag}\n      w = W{tag}\n"

@@ -130,6 +130,8 @@ class Step:
     name : str
         Label used in results and error messages.
 
+    Notes
+    -----
     The number of 'F' components must equal the number of constraints.
     """
 

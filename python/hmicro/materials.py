@@ -39,6 +39,8 @@ class HModel:
     de_max : float
         Largest strain increment accepted (larger: cutback); 0: kernel default 0.05.
 
+    Notes
+    -----
     Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
     """
 
@@ -75,7 +77,7 @@ class HModel:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod
@@ -166,7 +168,7 @@ class MicroDirectional:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod

@@ -5,7 +5,7 @@ a state (Nicot & Darve; paper section 3.2, Fig. 15 and the discussion after it).
 Second-order work d2W = dsigma : deps. With Voigt vectors and engineering shear it is the dot
 product of the in-plane components (11, 22, 12) for the 2D model, of all six for a 3D one; it
 is sign-convention invariant (both factors
-change sign together). Normalised: d2W / (|dsigma| |deps|), the cosine of the angle between
+change sign together). Normalised: ``d2W / (|dsigma| |deps|)``, the cosine of the angle between
 the stress and strain increments.
 
 The symmetric part K^s of the tangent is that of the kernel's consistent DDSDDE restricted to
@@ -37,7 +37,7 @@ def _components(result):
 def second_order_work(result, normalized: bool = True) -> np.ndarray:
     """d2W of each increment along a path (length N - 1, increment k from record k to k+1).
 
-    normalized : d2W / (|dsigma| |deps|) in [-1, 1]; otherwise dsigma : deps (stress unit).
+    normalized : ``d2W / (|dsigma| |deps|)`` in [-1, 1]; otherwise dsigma : deps (stress unit).
     """
     comp = list(_components(result))
     ds = np.diff(result["stress"][:, comp], axis=0)
@@ -90,8 +90,8 @@ def response_envelope(point, magnitude: float = 1e-5, ndirs: int = 72,
     (rad) gives the probe directions explicitly instead of ``ndirs`` equal steps.
 
     Returns beta (rad), deps and dsigma (ndirs x 3, soil convention, 11 22 12), the
-    normalised second-order work ``d2w`` = dsigma.deps/(|dsigma||deps|) and ``d2w_unit`` =
-    dsigma.deps/|deps|^2 (stress unit).
+    normalised second-order work ``d2w`` = ``dsigma.deps/(|dsigma||deps|)`` and ``d2w_unit`` =
+    ``dsigma.deps/|deps|^2`` (stress unit).
     """
     if getattr(point, "ntens", 4) != 4:
         raise ValueError("response_envelope probes the plane of the 2D model (NTENS = 4); "

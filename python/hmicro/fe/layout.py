@@ -53,7 +53,7 @@ def statev_table(ndir: int = 90) -> list[tuple[str, str, str]]:
 
 
 def deck_snippet(material: HModel | None = None, name: str = "HMICRO") -> str:
-    """*MATERIAL block (Abaqus/CalculiX syntax) for a material."""
+    """``*MATERIAL`` block (Abaqus/CalculiX syntax) for a material."""
     mat = material or HModel.paper_table2()
     vals = [f"{x:.12g}" for x in mat.props]
     lines = [f"*MATERIAL, NAME={name}", f"*USER MATERIAL, CONSTANTS={len(vals)}"]
