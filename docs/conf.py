@@ -26,7 +26,6 @@ extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
     "sphinx.ext.mathjax",
-    "sphinx.ext.intersphinx",
     "numpydoc",
     "sphinx_gallery.gen_gallery",
     "kernel_tables",
@@ -52,8 +51,6 @@ autodoc_member_order = "bysource"
 autodoc_typehints = "none"          # numpydoc's Parameters sections carry the types
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
-
-intersphinx_mapping = {}            # no network at build time
 
 sphinx_gallery_conf = {
     "examples_dirs": ["../examples/gallery"],
