@@ -92,5 +92,11 @@ def _other_pages(app, docname, source):
     source[0] = text.replace("%other-pages\n", "".join(f"{p}\n" for p in pages))
 
 
+def _reread_index(app, env, added, changed, removed):
+    """index.md's toctree depends on which pages exist: read it again when pages come or go."""
+    return ["index"] if added or removed else []
+
+
 def setup(app):
     app.connect("source-read", _other_pages)
+    app.connect("env-get-outdated", _reread_index)
