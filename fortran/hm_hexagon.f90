@@ -17,6 +17,23 @@
 !> corrected as in Appendix A6):
 !>     T_trial = T_old + kt d1 (alpha - alpha_old);  T1 = T_trial if |T_trial| <= tan(phi_g) N1,
 !>     else T1 = xi tan(phi_g) N1 with xi = sign(T_trial).
+!> No tension: the side-force limit [choice; the paper is silent]. Along t, grain 2 is held by
+!> contact 1 and by the external force F2 = N1 sin(alpha) - T1 cos(alpha) of the surrounding
+!> material, which pushes it inward; contacts with the surroundings are compression-only, so
+!> F2 >= 0: the hexagon cannot hold a tensile side force. For alpha < 90 deg this bounds T1 by
+!> N1 tan(alpha), which is tighter than Coulomb exactly where alpha < phi_g. So contact 1 also
+!> slides when the trial would make F2 < 0 while tan(alpha) < tan(phi_g):
+!>     T1 = N1 tan(alpha)  (F2 = 0, s2 = 0: the side grains lose their lateral confinement)
+!>     if T_trial cos(alpha) > N1 sin(alpha) and sin(alpha) < tan(phi_g) |cos(alpha)|,
+!> i.e. T1 <= N1 min(tan(phi_g), tan(alpha)) and T1 >= -tan(phi_g) N1 for alpha < 90 deg (for
+!> alpha > 90 deg the same F2 >= 0 bounds T1 from below by N1 tan(alpha) < 0, where that is
+!> above -tan(phi_g) N1). T1 stays continuous across every limit (no force jump), and with
+!> N2 >= 0 (s1 >= 0) every hexagon's stress is positive semi-definite, so the Love average
+!> (Eq. 21) is never tensile. Such a hexagon reports REGIME_SLIP_POS (REGIME_SLIP_NEG above
+!> 90 deg): it slides. With alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and
+!> the results are bit for bit those of the Coulomb law alone. In the implicit-function
+!> derivatives the limit N1 tan(alpha) depends on alpha: d(N1 tan a)/da = dN1/da tan a +
+!> N1/cos^2 a, and at fixed alpha d(N1 tan a)/dz = tan a dN1/dz.
 !> The incremental system of Eq. 20 is the linearisation of these relations; here they are
 !> solved exactly at the end of each sub-increment, so equilibrium never drifts.
 !>
@@ -39,7 +56,8 @@ module hm_hexagon
   private
 
   integer, parameter, public :: REGIME_STICK = 0     !! both contacts closed, contact 1 sticks
-  integer, parameter, public :: REGIME_SLIP_POS = 1  !! contact 1 slides, T1 = +tan(phi_g) N1
+  !> contact 1 slides, T1 = +N1 min(tan(phi_g), tan(alpha)) (Coulomb or side-force limit)
+  integer, parameter, public :: REGIME_SLIP_POS = 1
   integer, parameter, public :: REGIME_SLIP_NEG = -1 !! contact 1 slides, T1 = -tan(phi_g) N1
   integer, parameter, public :: REGIME_OPEN = 2      !! a contact is open: no force (mechanism)
 
@@ -136,9 +154,9 @@ contains
     real(wp) :: d0, kn, kt, mu, delta, lo, hi, c, s, d1, d2, n1, n2, tt, lim, t, xi
     real(wp) :: dd1, dd2, dn1, dn2, dtx, f, fp, stp, newd, inv2s, inv_s, inv_fp, prev
     real(wp) :: pn1(4), pn2(4), pd2(4), pt(4), fz(4), dn1z(4), dn2z(4), dd2z(4), dtz(4)
-    real(wp) :: f2, df2(4)
+    real(wp) :: f2, df2(4), inv_c, tanb
     integer :: it, reg
-    logical :: bracketed
+    logical :: bracketed, side
 
     d0 = p%d0
     kn = p%kn
@@ -158,7 +176,9 @@ contains
     bracketed = .false.
     ok = .false.
     reg = REGIME_STICK
+    side = .false.
     xi = 0.0_wp
+    tanb = 0.0_wp
     inv_s = 1.0_wp
     inv_fp = -1.0_wp
     prev = 0.0_wp
@@ -193,7 +213,16 @@ contains
       dn2 = -kn*dd2
       tt = t0 + kt*d1*delta         ! elastic trial of Eq. 19
       lim = mu*n1                   ! Coulomb limit on the end-of-step normal force
-      if (abs(tt) <= lim) then
+      side = tt*c*inv_s > n1 .and. s < mu*abs(c)
+      if (side) then
+        ! side-force limit (module header): the trial would pull the side grain outward
+        ! (F2 < 0) within the Coulomb cone; contact 1 slides at F2 = 0, T1 = N1 tan(alpha)
+        inv_c = 1.0_wp/c
+        tanb = s*inv_c
+        reg = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)
+        t = n1*tanb
+        dtx = dn1*tanb + n1*inv_c*inv_c
+      else if (abs(tt) <= lim) then
         reg = REGIME_STICK
         t = tt
         dtx = kt*(d1 + delta*dd1)
@@ -229,14 +258,19 @@ contains
           d2 = l1 - 2.0_wp*d1*c
           n1 = kn*(d0 - d1)
           n2 = kn*(d0 - d2)
-          if (reg == REGIME_STICK) then
-            t = t0 + kt*d1*delta
+          tt = t0 + kt*d1*delta
+          if (side) then
+            tanb = s/c
+            t = n1*tanb
+          else if (reg == REGIME_STICK) then
+            t = tt
           else
             t = xi*mu*n1
           end if
-          ! the step must not have crossed the stick/slip kink; else evaluate there properly
-          ok = (reg == REGIME_STICK .and. abs(t) <= mu*n1) .or. &
-               (reg /= REGIME_STICK .and. abs(t0 + kt*d1*delta) > mu*n1)
+          ! the step must not have crossed a kink (stick/slip, side limit); else evaluate there
+          ok = (side .eqv. (tt*c*inv_s > n1 .and. s < mu*abs(c))) .and. (side .or. &
+               (reg == REGIME_STICK .and. abs(tt) <= mu*n1) .or. &
+               (reg /= REGIME_STICK .and. abs(tt) > mu*n1))
           if (ok) exit
           cycle
         end if
@@ -276,7 +310,9 @@ contains
     pd2 = [1.0_wp, -c*inv_s, 0.0_wp, 0.0_wp]
     pn1 = [0.0_wp, -kn*inv2s, 0.0_wp, 0.0_wp]
     pn2 = -kn*pd2
-    if (reg == REGIME_STICK) then
+    if (side) then
+      pt = tanb*pn1
+    else if (reg == REGIME_STICK) then
       pt = [0.0_wp, kt*delta*inv2s, -kt*d1, 1.0_wp]
     else
       pt = xi*mu*pn1
@@ -331,7 +367,7 @@ contains
     real(wp) :: d0, kn, kt, mu, hh
     real(wp) :: inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, tt, lim, xi, dtx, f, fp, inv_fp
     real(wp) :: delta, stp, cc, ss, inv2s, pd2b, pn1b, pn2b, ptb, fzb, daa, dab
-    real(wp) :: f2, q, e2, rr, rr2, m, sr
+    real(wp) :: f2, q, e2, rr, rr2, m, sr, inv_c, tanb, ms, ts, dts
     real(wp) :: bad(nk), mech(nk)
     ! packed closed hexagons
     real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk)
@@ -393,6 +429,17 @@ contains
       xi = sign(1.0_wp, pt0(j))
       tt = m*pt0(j) + (1.0_wp - m)*xi*lim
       dtx = m*kt*d1 + (1.0_wp - m)*xi*mu*dn1
+      ! side-force limit (see hex_solve): T1 = N1 tan(alpha) where the trial has F2 < 0 and
+      ! tan(alpha) < tan(phi_g); ms = 1 there, else 0 (as a number: no branch in the loop)
+      ms = 0.5_wp + sign(0.5_wp, min(pt0(j)*pc0(j)*inv_s - n1, mu*abs(pc0(j)) - ps0(j)))
+      ! (divided by cos where the limit binds, by 1 elsewhere: never by zero; blends by 0 and 1
+      ! are exact, so the other hexagons are unchanged to the bit)
+      inv_c = 1.0_wp/(ms*pc0(j) + (1.0_wp - ms))
+      tanb = ps0(j)*inv_c
+      ts = n1*tanb
+      dts = dn1*tanb + n1*inv_c*inv_c
+      tt = (1.0_wp - ms)*tt + ms*ts
+      dtx = (1.0_wp - ms)*dtx + ms*dts
       f = n2 - n1*pc0(j) - tt*ps0(j)
       fp = dn2 - dn1*pc0(j) + n1*ps0(j) - dtx*ps0(j) - tt*pc0(j)
       pdl(j) = -f/fp
@@ -447,6 +494,13 @@ contains
       xi = sign(1.0_wp, tt)
       q = m*tt + (1.0_wp - m)*xi*lim
       dtx = m*kt*(d1 + delta*dd1) + (1.0_wp - m)*xi*mu*dn1
+      ms = 0.5_wp + sign(0.5_wp, min(tt*cc*inv_s - n1, mu*abs(cc) - ss))
+      inv_c = 1.0_wp/(ms*cc + (1.0_wp - ms))
+      tanb = ss*inv_c
+      ts = n1*tanb
+      dts = dn1*tanb + n1*inv_c*inv_c
+      q = (1.0_wp - ms)*q + ms*ts
+      dtx = (1.0_wp - ms)*dtx + ms*dts
       f = n2 - n1*cc - q*ss
       fp = dn2 - dn1*cc + n1*ss - dtx*ss - q*cc
       inv_fp = 1.0_wp/fp
@@ -470,17 +524,23 @@ contains
       tt = pt0(j) + kt*d1*delta
       lim = mu*n1
       q = m*tt + (1.0_wp - m)*xi*lim
-      ! the regime must be the same on both sides of the last step
-      pbad(j) = max(e2, d1 - d0, d2 - d0, (2.0_wp*m - 1.0_wp)*(abs(tt) - lim))
+      tanb = ss/(ms*cc + (1.0_wp - ms))
+      q = (1.0_wp - ms)*q + ms*n1*tanb
+      ! the regime must be the same on both sides of the last step: stick/slip (where the side
+      ! limit does not bind) and the side limit
+      rr = (1.0_wp - ms)*(2.0_wp*m - 1.0_wp)*(abs(tt) - lim) - ms
+      rr2 = (1.0_wp - 2.0_wp*ms)*min(tt*cc*inv_s - n1, mu*abs(cc) - ss)
+      pbad(j) = max(e2, d1 - d0, d2 - d0, rr, rr2)
       pc(j) = cc
       ps(j) = ss
       pt(j) = q
-      preg(j) = (1.0_wp - m)*xi
+      preg(j) = ms*sign(1.0_wp, cc) + (1.0_wp - ms)*(1.0_wp - m)*xi
       inv2s = 0.5_wp*inv_s
       pd2b = -cc*inv_s
       pn1b = -kn*inv2s
       pn2b = -kn*pd2b
       ptb = m*kt*delta*inv2s + (1.0_wp - m)*xi*mu*pn1b
+      ptb = (1.0_wp - ms)*ptb + ms*tanb*pn1b
       fzb = pn2b - cc*pn1b - ss*ptb
       daa = kn*inv_fp                 ! -(d f / d l1)/f', d f / d l1 = d N2 / d l1 = -kn
       dab = -fzb*inv_fp
@@ -667,9 +727,12 @@ contains
   !> Forces and lengths of a hexagon at opening angle alpha carrying the principal stresses
   !> s1 (along n) and s2 (along t). Solves Eq. 14 and Eqs 22-23 for N1, T1, N2 with the
   !> overlaps d = 2 rg - N/kn by fixed-point iteration (contraction factor N/(kn rg), tiny).
-  !> `ok` is false if the forces are not admissible (N <= 0 or |T1| > tan(phi_g) N1); then
-  !> `ratio` = |T1|/N1 tells by how much.
-  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio)
+  !> `ok` is false if the forces are not admissible (N <= 0, |T1| > tan(phi_g) N1, or a tensile
+  !> side force F2 = N1 sin(alpha) - T1 cos(alpha) < 0, i.e. T1 > N1 tan(alpha) for alpha below
+  !> 90 deg: the side-force limit of hex_solve); then `ratio` = |T1|/N1 tells by how much, and
+  !> `side` is true when the side-force limit, not Coulomb, is what the state violates (a
+  !> Coulomb violation is reported as such even where both are violated).
+  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio, side)
     type(hex_params), intent(in) :: p   !! contact constants
     real(wp), intent(in) :: c, s        !! cos, sin of alpha_0 (-)
     real(wp), intent(in) :: s1, s2      !! hexagon stresses along n and t, compression > 0
@@ -677,9 +740,10 @@ contains
     real(wp), intent(out) :: l1, l2     !! hexagon length and width (length)
     logical, intent(out) :: ok          !! forces admissible
     real(wp), intent(out) :: ratio      !! |T1| / N1 (-)
+    logical, intent(out), optional :: side  !! refused for a tensile side force (F2 < 0)
     real(wp) :: d1, d2, v, n1, n2, f2
     integer :: it
-    logical :: conv
+    logical :: conv, sideko
     d1 = p%d0
     d2 = p%d0
     n1 = 0.0_wp
@@ -703,13 +767,21 @@ contains
     ratio = huge(1.0_wp)
     if (n1 > 0.0_wp) ratio = abs(t)/n1
     ok = n1 > 0.0_wp .and. n2 > 0.0_wp .and. ratio <= p%mu*(1.0_wp + 1.0e-12_wp)
+    ! side force F2 (= v s2/(2 l2) = N1 s - T1 c): a hexagon cannot hold it tensile; with
+    ! tan(alpha_0) >= tan(phi_g) Coulomb already refuses every F2 < 0
+    sideko = ok .and. f2 < -1.0e-12_wp*n1
+    if (sideko) ok = .false.
     if (.not. conv) then
       ! the overlaps did not settle: the forces are not small against kn rg (too soft a
       ! contact for this stress); ratio < 0 tells the caller
       ok = .false.
+      sideko = .false.
       ratio = -1.0_wp
     end if
+    if (present(side)) side = sideko
     if (ok .and. abs(t) > p%mu*n1) t = sign(p%mu*n1, t)
+    ! within round-off of the side-force limit: onto it (F2 = 0), as onto the Coulomb limit
+    if (ok .and. f2 < 0.0_wp) t = n1*s/c
   end subroutine hex_init
 
 end module hm_hexagon
