@@ -95,7 +95,7 @@ module hm_hexagon
     real(wp) :: ds1(4), ds2(4), dv(4)  !! their d / d z
   end type hex_result
 
-  public :: hex_solve, hex_solve_batch, hex_init, rotate_angle, expm_small
+  public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small
 
 contains
 
@@ -723,6 +723,26 @@ contains
     r%dv(1) = r%dv(1) + 0.5_wp*p%h*l2
     r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + d2)
   end subroutine open_hexagon
+
+  !> REGIME_* of a stored hexagon state (for reports such as hm_hmodel:hmodel_fabric; not used
+  !> by the solves, which know their regime): open if a contact carries no force, sliding on
+  !> the side-force limit (F2 = 0 within a relative 1e-12, where it is tighter than Coulomb) or
+  !> on the Coulomb limit (|T1| = tan(phi_g) N1 within 1e-12), else sticking.
+  pure elemental integer function hex_regime(mu, c, s, n1, n2, t1)
+    real(wp), intent(in) :: mu        !! tan(phi_g) (-)
+    real(wp), intent(in) :: c, s      !! cos, sin of alpha (-)
+    real(wp), intent(in) :: n1, n2    !! normal forces (force)
+    real(wp), intent(in) :: t1        !! tangential force of contact 1 (force)
+    if (n1 <= 0.0_wp .or. n2 <= 0.0_wp) then
+      hex_regime = REGIME_OPEN
+    else if (t1*c >= n1*s*(1.0_wp - 1.0e-12_wp) .and. s < mu*abs(c)) then
+      hex_regime = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)
+    else if (abs(t1) >= mu*n1*(1.0_wp - 1.0e-12_wp)) then
+      hex_regime = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, t1 > 0.0_wp)
+    else
+      hex_regime = REGIME_STICK
+    end if
+  end function hex_regime
 
   !> Forces and lengths of a hexagon at opening angle alpha carrying the principal stresses
   !> s1 (along n) and s2 (along t). Solves Eq. 14 and Eqs 22-23 for N1, T1, N2 with the
