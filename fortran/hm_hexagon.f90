@@ -30,7 +30,8 @@
 !> above -tan(phi_g) N1). T1 stays continuous across every limit (no force jump), and with
 !> N2 >= 0 (s1 >= 0) every hexagon's stress is positive semi-definite, so the Love average
 !> (Eq. 21) is never tensile. Such a hexagon reports REGIME_SLIP_POS (REGIME_SLIP_NEG above
-!> 90 deg): it slides. With alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and
+!> 90 deg): it slides. hex_solve implements the limit; hex_solve_batch hands it every hexagon
+!> whose angle is near or below phi_g (within the 0.05 rad its fast path can move). With alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and
 !> the results are bit for bit those of the Coulomb law alone. In the implicit-function
 !> derivatives the limit N1 tan(alpha) depends on alpha: d(N1 tan a)/da = dN1/da tan a +
 !> N1/cos^2 a, and at fixed alpha d(N1 tan a)/dz = tan a dN1/dz.
@@ -348,8 +349,8 @@ contains
   !> hexagon; the hexagons with both contacts closed are packed together and pass B evaluates
   !> again and takes the last step (TOL_QUAD); mechanisms get the closed form of open_hexagon.
   !> Hexagons that leave this fast path (an open contact met on the way, a stick/slip kink
-  !> crossed, a large step) are solved by hex_solve. The results are those of hex_solve to its
-  !> convergence tolerance.
+  !> crossed, a large step, an opening angle where the side-force limit may bind) are solved
+  !> by hex_solve. The results are those of hex_solve to its convergence tolerance.
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
                                   s1, s2, v, ds1, ds2, dv, ok)
     type(hex_params), intent(in) :: p     !! contact constants
@@ -367,7 +368,7 @@ contains
     real(wp) :: d0, kn, kt, mu, hh
     real(wp) :: inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, tt, lim, xi, dtx, f, fp, inv_fp
     real(wp) :: delta, stp, cc, ss, inv2s, pd2b, pn1b, pn2b, ptb, fzb, daa, dab
-    real(wp) :: f2, q, e2, rr, rr2, m, sr, inv_c, tanb, ms, ts, dts
+    real(wp) :: f2, q, e2, rr, rr2, m, sr, sidem
     real(wp) :: bad(nk), mech(nk)
     ! packed closed hexagons
     real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk)
@@ -383,6 +384,12 @@ contains
     mu = p%mu
     hh = 0.5_wp*p%h
     ok = .true.
+    ! The side-force limit (module header) needs sin(alpha) < tan(phi_g) |cos(alpha)|. The fast
+    ! path moves alpha by less than 0.05 rad + TOL_QUAD, over which sin - mu |cos| changes by
+    ! at most sqrt(1 + mu^2) per radian: where it exceeds sidem at alpha_old the limit cannot
+    ! bind, elsewhere (alpha near or below phi_g) hex_solve takes the hexagon. [choice: one
+    ! compare per hexagon here; vectorising the limit cost 8 % on every hexagon]
+    sidem = 6.0e-2_wp*sqrt(1.0_wp + mu*mu)
 
     ! Kinematic localisation (Eqs 9-10), integrated exactly over the step; then pass A:
     ! Eq. 14 at alpha_old (delta = 0, no rotation needed) and one Newton step. Conditions are
@@ -429,21 +436,13 @@ contains
       xi = sign(1.0_wp, pt0(j))
       tt = m*pt0(j) + (1.0_wp - m)*xi*lim
       dtx = m*kt*d1 + (1.0_wp - m)*xi*mu*dn1
-      ! side-force limit (see hex_solve): T1 = N1 tan(alpha) where the trial has F2 < 0 and
-      ! tan(alpha) < tan(phi_g); ms = 1 there, else 0 (as a number: no branch in the loop)
-      ms = 0.5_wp + sign(0.5_wp, min(pt0(j)*pc0(j)*inv_s - n1, mu*abs(pc0(j)) - ps0(j)))
-      ! (divided by cos where the limit binds, by 1 elsewhere: never by zero; blends by 0 and 1
-      ! are exact, so the other hexagons are unchanged to the bit)
-      inv_c = 1.0_wp/(ms*pc0(j) + (1.0_wp - ms))
-      tanb = ps0(j)*inv_c
-      ts = n1*tanb
-      dts = dn1*tanb + n1*inv_c*inv_c
-      tt = (1.0_wp - ms)*tt + ms*ts
-      dtx = (1.0_wp - ms)*dtx + ms*dts
       f = n2 - n1*pc0(j) - tt*ps0(j)
       fp = dn2 - dn1*pc0(j) + n1*ps0(j) - dtx*ps0(j) - tt*pc0(j)
       pdl(j) = -f/fp
-      pbad(j) = max(d1 - d0, d2 - d0, fp, abs(pdl(j)) - 5.0e-2_wp)
+      ! a hexagon whose side-force limit could bind on the fast path goes to hex_solve (see
+      ! sidem); the passes here know only the Coulomb limit
+      pbad(j) = max(d1 - d0, d2 - d0, fp, abs(pdl(j)) - 5.0e-2_wp, &
+                    sidem - (ps0(j) - mu*abs(pc0(j))))
     end do
     ! hexagons whose first evaluation is not usable go to hex_solve; the rest stay packed
     bad = -1.0_wp
@@ -494,13 +493,6 @@ contains
       xi = sign(1.0_wp, tt)
       q = m*tt + (1.0_wp - m)*xi*lim
       dtx = m*kt*(d1 + delta*dd1) + (1.0_wp - m)*xi*mu*dn1
-      ms = 0.5_wp + sign(0.5_wp, min(tt*cc*inv_s - n1, mu*abs(cc) - ss))
-      inv_c = 1.0_wp/(ms*cc + (1.0_wp - ms))
-      tanb = ss*inv_c
-      ts = n1*tanb
-      dts = dn1*tanb + n1*inv_c*inv_c
-      q = (1.0_wp - ms)*q + ms*ts
-      dtx = (1.0_wp - ms)*dtx + ms*dts
       f = n2 - n1*cc - q*ss
       fp = dn2 - dn1*cc + n1*ss - dtx*ss - q*cc
       inv_fp = 1.0_wp/fp
@@ -524,23 +516,17 @@ contains
       tt = pt0(j) + kt*d1*delta
       lim = mu*n1
       q = m*tt + (1.0_wp - m)*xi*lim
-      tanb = ss/(ms*cc + (1.0_wp - ms))
-      q = (1.0_wp - ms)*q + ms*n1*tanb
-      ! the regime must be the same on both sides of the last step: stick/slip (where the side
-      ! limit does not bind) and the side limit
-      rr = (1.0_wp - ms)*(2.0_wp*m - 1.0_wp)*(abs(tt) - lim) - ms
-      rr2 = (1.0_wp - 2.0_wp*ms)*min(tt*cc*inv_s - n1, mu*abs(cc) - ss)
-      pbad(j) = max(e2, d1 - d0, d2 - d0, rr, rr2)
+      ! the regime must be the same on both sides of the last step
+      pbad(j) = max(e2, d1 - d0, d2 - d0, (2.0_wp*m - 1.0_wp)*(abs(tt) - lim))
       pc(j) = cc
       ps(j) = ss
       pt(j) = q
-      preg(j) = ms*sign(1.0_wp, cc) + (1.0_wp - ms)*(1.0_wp - m)*xi
+      preg(j) = (1.0_wp - m)*xi
       inv2s = 0.5_wp*inv_s
       pd2b = -cc*inv_s
       pn1b = -kn*inv2s
       pn2b = -kn*pd2b
       ptb = m*kt*delta*inv2s + (1.0_wp - m)*xi*mu*pn1b
-      ptb = (1.0_wp - ms)*ptb + ms*tanb*pn1b
       fzb = pn2b - cc*pn1b - ss*ptb
       daa = kn*inv_fp                 ! -(d f / d l1)/f', d f / d l1 = d N2 / d l1 = -kn
       dab = -fzb*inv_fp

@@ -134,8 +134,9 @@ def test_tangent_on_the_side_limit(de_sub, step, deps):
     tests/test_tangent.py) in states where hexagons sit on the side-force limit during the
     increment: after 16 calls of the drained extension (7 on the limit, 8 sticking, 2 of which
     reach the limit within the increment) and after 25 (every closed hexagon on the limit); in
-    one sub-increment (the batch solve; h = 1e-8, measured 5e-9 - 2e-8) and through 5-6
-    sub-increments (DE_SUB = 2e-6, the scalar solve with sensitivities chained). There the
+    one sub-increment (the batch solve, which hands these hexagons to the scalar solve; h =
+    1e-8, measured 5e-9 - 2e-8) and through 5-6 sub-increments (DE_SUB = 2e-6, the scalar
+    solve with the sensitivities chained through the sub-increments). There the
     difference is dominated by round-off, which grows as 1/h (measured 1.5e-8, 1.7e-7, 1.5e-6
     for h = 1e-7, 1e-8, 1e-9 after 16 calls), so h = 1e-7 (truncation, of order h^2, is far
     below: 8e-10 - 1.5e-8 measured)."""
@@ -165,12 +166,13 @@ def hexagon_states(mat):
 
 @pytest.mark.parametrize("size", [1e-6, 1e-5, 1e-4])
 def test_batch_and_scalar_solves_agree_on_the_side_limit(size):
-    """The vectorised batch and the scalar hexagon solve give the same hexagon on and around
-    the side-force limit, to the tolerances of tests/test_batch_solve.py: angle 1e-14,
-    regime exactly, T1 and Love moments 1e-11 of the largest, volume 1e-13, sensitivities
-    1e-6 of the largest. Some results are on the limit (s2 = 0 with s1 > 0), and some of those
-    come from the batch's own fast path (not bit for bit the scalar solve's, which is what the
-    batch falls back to)."""
+    """The batch solve (one sub-increment, the common path) and the scalar solve give the same
+    hexagon on and around the side-force limit, to the tolerances of
+    tests/test_batch_solve.py: angle 1e-14, regime exactly, T1 and Love moments 1e-11 of the
+    largest, volume 1e-13, sensitivities 1e-6 of the largest. Many results are on the limit
+    (s2 = 0 with s1 > 0, sliding); the batch hands every hexagon whose angle is near or below
+    phi_g to the scalar solve, so those are the scalar solve's bit for bit. The side force of
+    every result is compressive or zero to round-off."""
     mat = material()
     st = hexagon_states(mat)
     rng = np.random.default_rng(int(-np.log10(size)))
@@ -184,8 +186,7 @@ def test_batch_and_scalar_solves_agree_on_the_side_limit(size):
     fscale = np.max(np.abs(rs[4:6]))
     side = (np.abs(rs[5]) <= 1e-12*fscale) & (rs[4] > 1e-6*fscale) & (rs[3] == 1)
     assert side.sum() >= 20, side.sum()
-    fast = side & np.any(rb.view(np.uint64) != rs.view(np.uint64), axis=0)
-    assert fast.sum() >= 5, fast.sum()
+    np.testing.assert_array_equal(rb[:, side].view(np.uint64), rs[:, side].view(np.uint64))
     np.testing.assert_allclose(rb[0:2], rs[0:2], rtol=0, atol=1e-14)
     np.testing.assert_array_equal(rb[3], rs[3])
     np.testing.assert_allclose(rb[4:6], rs[4:6], rtol=0, atol=1e-11*fscale)
@@ -193,8 +194,29 @@ def test_batch_and_scalar_solves_agree_on_the_side_limit(size):
     np.testing.assert_allclose(rb[6], rs[6], rtol=1e-13)
     for a, b in ((7, 9), (9, 11), (11, 13)):
         np.testing.assert_allclose(rb[a:b], rs[a:b], rtol=0, atol=1e-6*np.max(np.abs(rs[a:b])))
-    # the side force of every result is compressive (or zero) to round-off
     assert np.all(rb[5] >= -1e-12*fscale) and np.all(rs[5] >= -1e-12*fscale)
+
+
+def test_batch_fast_path_is_unchanged_away_from_the_side_limit():
+    """Where every opening angle is well above phi_g (alpha_0 = 40 deg against phi_g = 20 deg)
+    the side-force limit cannot bind: the batch keeps every closed hexagon on its fast path
+    (its results differ from the scalar solve's in the last bits, which a hexagon handed to
+    the scalar solve would not; measured: all 36 closed hexagons) and stays within the
+    tolerances above."""
+    mat = hmicro.HModel(kn=1e6, kt=5e5, phi_g=20.0, alpha0=45.0, rg=1e-3, ndir=36)
+    p = hmicro.MaterialPoint(mat, p0=P0)
+    for _ in range(10):
+        p.update([-1e-4, 4e-5, 0, 2e-5])
+    c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in p.statev[7:7 + 5*36].reshape(5, 36))
+    rng = np.random.default_rng(3)
+    en, et = 1e-5*rng.uniform(-1, 1, 36), 1e-5*rng.uniform(-1, 1, 36)
+    rb, rs, okb, oks = _kernel.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(20.0)),
+                                              2*mat.rg, 2*mat.rg, en, et, l1, l2, c0, s0, t0)
+    assert okb == 1 and oks == 1
+    closed = rs[3] != 2
+    differs = np.any(rb.view(np.uint64) != rs.view(np.uint64), axis=0)
+    assert closed.sum() >= 30 and differs[closed].mean() >= 0.5
+    np.testing.assert_allclose(rb[0:2], rs[0:2], rtol=0, atol=1e-14)
 
 
 def test_increment_size_on_the_side_limit():
