@@ -258,3 +258,16 @@ def test_initial_state_needing_a_tensile_side_force_is_refused():
     point = hmicro.MaterialPoint(material(alpha0=40.0), stress=[-300e3, -150e3, -225e3, 0.0])
     np.testing.assert_allclose(point.stress[[0, 1]], [-300e3, -150e3], rtol=1e-11)
     assert_no_tension(point)
+
+
+@pytest.mark.xfail(strict=True, reason="hm_hmodel:hmodel_fabric (the lead's file) still derives "
+                   "the regime from Coulomb alone; it should call hm_hexagon:hex_regime")
+def test_fabric_reports_side_limited_hexagons_as_sliding():
+    """MaterialPoint.fabric()["regime"] is +1 (sliding) on the side-force limit, as the solves
+    count them in FRAC_SLIDE."""
+    for point in drained_extension(material(), 1e-4, 25):
+        pass
+    side = on_side_limit(point)
+    assert side.sum() >= 5
+    assert np.all(point.fabric()["regime"][side] == 1)
+    assert point.fraction_sliding == np.mean(np.abs(point.fabric()["regime"]) == 1)
