@@ -31,10 +31,11 @@
 !> N2 >= 0 (s1 >= 0) every hexagon's stress is positive semi-definite, so the Love average
 !> (Eq. 21) is never tensile. Such a hexagon reports REGIME_SLIP_POS (REGIME_SLIP_NEG above
 !> 90 deg): it slides. hex_solve implements the limit; hex_solve_batch hands it every hexagon
-!> whose angle is near or below phi_g (within the 0.05 rad its fast path can move). With alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and
-!> the results are bit for bit those of the Coulomb law alone. In the implicit-function
-!> derivatives the limit N1 tan(alpha) depends on alpha: d(N1 tan a)/da = dN1/da tan a +
-!> N1/cos^2 a, and at fixed alpha d(N1 tan a)/dz = tan a dN1/dz.
+!> whose angle is near or below phi_g (within the 0.05 rad its fast path can move). With
+!> alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and the results are bit for
+!> bit those of the Coulomb law alone. In the implicit-function derivatives the limit
+!> N1 tan(alpha) depends on alpha: d(N1 tan a)/da = dN1/da tan a + N1/cos^2 a, and at fixed
+!> alpha d(N1 tan a)/dz = tan a dN1/dz.
 !> The incremental system of Eq. 20 is the linearisation of these relations; here they are
 !> solved exactly at the end of each sub-increment, so equilibrium never drifts.
 !>
