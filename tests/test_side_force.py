@@ -34,18 +34,20 @@ def raw_forces(point):
     return c, s, t1, m.kn*(d0 - d1), m.kn*(d0 - d2), closed
 
 
-def on_side_limit(point):
+def on_side_limit(point, mu=MU):
     """Hexagons on the side-force limit: closed, T1 = N1 tan(alpha) < tan(phi_g) N1 (F2 = 0 to
     the round-off of an overlap)."""
     c, s, t1, n1, n2, closed = raw_forces(point)
     ftol = 8*point.material.kn*2*point.material.rg*np.finfo(float).eps
-    return closed & (np.abs(n1*s - t1*c) <= ftol) & (s < MU*c) & (n1 > 0) & (n2 > 0)
+    return closed & (np.abs(n1*s - t1*c) <= ftol) & (s < mu*c) & (n1 > 0) & (n2 > 0)
 
 
-def assert_no_tension(point):
-    """No tensile principal stress beyond round-off (1e-9 p0), no tensile side force beyond the
-    round-off of an overlap (8 kn 2 rg eps = 3.6e-12 N), and Coulomb and compression-only
-    contacts on every hexagon that can close."""
+def check_hexagons(point, mu=MU):
+    """No tensile principal stress beyond round-off (1e-9 p0); on every hexagon that can close
+    no tensile side force beyond the round-off of an overlap (8 kn 2 rg eps = 3.6e-12 N),
+    compression-only contacts, the Coulomb bound and equilibrium of grain 2 (Eq. 14, 1e-10 of
+    the largest N1 plus 1e-13 kn 2 rg, as tests/test_paths.py); and the kernel's fabric
+    output gives the same side forces."""
     s = point.stress
     smax = np.linalg.eigvalsh(np.array([[s[0], s[3]], [s[3], s[1]]])).max()
     assert smax <= 1e-9*P0, f"tensile principal stress {smax:.6g} Pa"
@@ -56,11 +58,16 @@ def assert_no_tension(point):
     f2 = n1*sn - t1*c
     assert np.all(f2[closed] >= -ftol), f"tensile side force {f2[closed].min():.3g} N"
     assert np.all(n1[closed] > -ftol) and np.all(n2[closed] > -ftol)
-    assert np.all(np.abs(t1[closed]) <= MU*n1[closed] + ftol), "Coulomb bound"
-    # and the fabric the kernel reports gives the same side forces
+    assert np.all(np.abs(t1[closed]) <= mu*n1[closed] + ftol), "Coulomb bound"
+    resid = (n2 - n1*c - t1*sn)[closed]
+    scale = max(np.max(np.abs(n1[closed]), initial=0.0), 1e-300)
+    assert np.all(np.abs(resid) <= 1e-10*scale + 1e-13*m.kn*2*m.rg), "Eq. 14"
     f = point.fabric()
     f2f = f["n1"]*np.sin(f["alpha"]) - f["t1"]*np.cos(f["alpha"])
     assert np.all(f2f >= -ftol)
+
+
+assert_no_tension = check_hexagons
 
 
 def drained_extension(mat, de, steps):
@@ -271,3 +278,31 @@ def test_fabric_reports_side_limited_hexagons_as_sliding():
     assert side.sum() >= 5
     assert np.all(point.fabric()["regime"][side] == 1)
     assert point.fraction_sliding == np.mean(np.abs(point.fabric()["regime"]) == 1)
+
+
+@pytest.mark.parametrize("phi_g, alpha0", [(45.0, 32.0), (55.0, 28.0)])
+@pytest.mark.parametrize("seed", range(3))
+def test_random_paths_give_no_tension(phi_g, alpha0, seed):
+    """On random strain paths (loading, unloading, shear; 1e-6 to 1e-3 per call, as
+    tests/test_paths.py) of materials whose friction angle exceeds the opening angle, every
+    call gives no tensile principal stress beyond 1e-9 p0, no tensile side force, Coulomb- and
+    compression-bounded forces and equilibrium of grain 2 (Eq. 14, to the 1e-10 of
+    tests/test_paths.py), and the side-force limit is reached on the way. (The opening angles
+    stay below 90 deg - phi_g here: above it, T1 on the negative Coulomb limit would need
+    N2 < 0, a separate case; see docs/hmodel.md.)"""
+    mat = material(phi_g=phi_g, alpha0=alpha0)
+    mu = np.tan(np.radians(phi_g))
+    rng = np.random.default_rng(seed)
+    point = hmicro.MaterialPoint(mat, p0=P0)
+    direction = rng.normal(size=3)
+    nside = 0
+    for step in range(300):
+        if step % 25 == 0:
+            direction = rng.normal(size=3)
+        d = 10**rng.uniform(-6, -3)*direction/np.linalg.norm(direction)
+        point.update(np.array([d[0], d[1], 0.0, d[2]]))
+        check_hexagons(point, mu)
+        nside += int(on_side_limit(point, mu).sum())
+        if point.fraction_open == 1.0:
+            break
+    assert nside > 0, "the path should reach the side-force limit"
