@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Record stress, STATEV and DDSDDE along a few Table-2 paths, to compare two builds bit for bit.
+
+A kernel change that must not alter the results (a speed-up, a rule that never binds with
+Table 2's parameters) is checked by saving on the old build and comparing on the new one:
+
+    python tools/bitid_paths.py save before.npz     # on the old build
+    python tools/bitid_paths.py cmp before.npz      # on the new build: "ALL BIT-IDENTICAL"
+
+Paths: drained compression and extension (NDIR 90 and 36, increments 1e-4 and 2e-3), the same
+through sub-increments (DE_SUB = 2e-5: the scalar hexagon solve), cyclic shear, strain-controlled
+extension, an anisotropic initial stress and NTENS = 6.
+"""
+import sys
+
+import numpy as np
+
+import hmicro
+
+
+def _row(stress, statev, ddsdde):
+    return np.concatenate([stress, statev, np.asarray(ddsdde).ravel()])
+
+
+def run_path(mat, incs, stress0=None, ntens=4, p0=200e3):
+    """Strain-controlled increments from p0 (or from stress0); one row per call."""
+    if stress0 is None:
+        pt = hmicro.MaterialPoint(mat, p0=p0, ntens=ntens)
+    else:
+        pt = hmicro.MaterialPoint(mat, stress=stress0, ntens=ntens)
+    out = [_row(pt.stress, pt.statev, pt.ddsdde)]
+    for d in incs:
+        pt.update(np.asarray(d, float))
+        out.append(_row(pt.stress, pt.statev, pt.ddsdde))
+    return np.array(out)
+
+
+def drained(mat, de, n, p0=200e3, ntens=4):
+    """Axial increments de at a lateral stress held at -p0 (Newton on the 22 strain)."""
+    pt = hmicro.MaterialPoint(mat, p0=p0, ntens=ntens)
+    d2 = 0.0
+    out = []
+    for _ in range(n):
+        for _it in range(40):
+            deps = np.zeros(ntens)
+            deps[0] = de
+            deps[1] = d2
+            stress, dd, st = pt.trial(deps)
+            r = stress[1] + p0
+            if abs(r) <= 1e-11*p0:
+                break
+            d2 -= r/dd[1, 1]
+        pt.set_state(stress, st, pt.strain + deps, dd)
+        out.append(_row(stress, st, dd))
+    return np.array(out)
+
+
+def paths():
+    t2 = hmicro.HModel.paper_table2()
+    t36 = hmicro.HModel.paper_table2(ndir=36)
+    tsub = hmicro.HModel.paper_table2(ndir=36, de_sub=2e-5)
+    cyc = [[-1e-4, 2e-5, 0, 1.5e-4]]*40 + [[5e-5, -1e-5, 0, -1e-4]]*60 + [[1e-4, 1e-4, 0, 0]]*30
+    return {
+        "drained_comp": drained(t2, -1e-4, 400),
+        "drained_ext": drained(t2, 1e-4, 300),
+        "drained_comp_big": drained(t36, -2e-3, 30),
+        "sub_comp": drained(tsub, -1e-4, 200),
+        "sub_ext": drained(tsub, 1e-4, 200),
+        "shear_cyc": run_path(t36, cyc),
+        "shear_cyc_sub": run_path(tsub, cyc),
+        "ext_strain": run_path(t36, [[1e-4, 0, 0, 0]]*300),
+        "aniso": run_path(hmicro.HModel.paper_table2(ndir=36, alpha0=52), [[-1e-4, 5e-5, 0, 2e-5]]*100,
+                          stress0=[-225e3, -180e3, -202.5e3, 10e3]),
+        "ntens6": run_path(t36, [[-1e-4, 3e-5, 0, 1e-5, 0, 0]]*100, ntens=6),
+    }
+
+
+def main(argv):
+    if len(argv) != 3 or argv[1] not in ("save", "cmp"):
+        print("usage: bitid_paths.py save|cmp FILE.npz", file=sys.stderr)
+        return 2
+    mode, fn = argv[1], argv[2]
+    r = paths()
+    if mode == "save":
+        np.savez(fn, **r)
+        print(f"saved {len(r)} paths to {fn}")
+        return 0
+    ref = np.load(fn)
+    same_all = True
+    for k, v in r.items():
+        a = ref[k]
+        same = a.shape == v.shape and np.array_equal(a.view(np.uint64), v.view(np.uint64))
+        same_all &= same
+        extra = "" if same or a.shape != v.shape else f"  max |diff| {np.max(np.abs(a - v)):.3g}"
+        print(f"{k:18s} {v.shape} bit-identical: {same}{extra}")
+    print("ALL BIT-IDENTICAL" if same_all else "DIFFERENCES")
+    return 0 if same_all else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
