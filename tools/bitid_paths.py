@@ -69,8 +69,8 @@ def paths():
         "shear_cyc": run_path(t36, cyc),
         "shear_cyc_sub": run_path(tsub, cyc),
         "ext_strain": run_path(t36, [[1e-4, 0, 0, 0]]*300),
-        "aniso": run_path(hmicro.HModel.paper_table2(ndir=36, alpha0=52), [[-1e-4, 5e-5, 0, 2e-5]]*100,
-                          stress0=[-225e3, -180e3, -202.5e3, 10e3]),
+        "aniso": run_path(hmicro.HModel.paper_table2(ndir=36, alpha0=52),
+                          [[-1e-4, 5e-5, 0, 2e-5]]*100, stress0=[-225e3, -180e3, -202.5e3, 10e3]),
         "ntens6": run_path(t36, [[-1e-4, 3e-5, 0, 1e-5, 0, 0]]*100, ntens=6),
     }
 
