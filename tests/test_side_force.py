@@ -67,8 +67,6 @@ def check_hexagons(point, mu=MU):
     assert np.all(f2f >= -ftol)
 
 
-assert_no_tension = check_hexagons
-
 
 def drained_extension(mat, de, steps):
     """Axial extension (axis 1 stretched by de per call) at a lateral stress held at -p0
@@ -98,7 +96,7 @@ def test_the_issue_example_gives_no_tension():
     sides = []
     for _ in range(16):
         point.update([1e-4, 0.0, 0.0, 0.0])
-        assert_no_tension(point)
+        check_hexagons(point)
         sides.append(int(on_side_limit(point).sum()))
     assert sides[11] >= 3, sides           # eps11 = 1.2e-3: the state of the issue
     assert point.fraction_open == 1.0 and np.all(point.stress == 0.0)
@@ -111,7 +109,7 @@ def test_drained_extension_gives_no_tension():
     they count as sliding (FRAC_SLIDE)."""
     worst = -np.inf
     for k, point in enumerate(drained_extension(material(), 1e-4, 300)):
-        assert_no_tension(point)
+        check_hexagons(point)
         worst = max(worst, point.stress[0])
         if k >= 20:
             side = on_side_limit(point)
@@ -251,7 +249,7 @@ def test_isotropic_initial_states_stay_admissible():
         mat = hmicro.HModel(kn=1e6, kt=5e5, phi_g=45.0, alpha0=float(a0), rg=1e-3, ndir=36)
         point = hmicro.MaterialPoint(mat, p0=P0)
         np.testing.assert_allclose(point.stress[:3], -P0, rtol=1e-11)
-        assert_no_tension(point)
+        check_hexagons(point)
 
 
 def test_initial_state_needing_a_tensile_side_force_is_refused():
@@ -264,7 +262,7 @@ def test_initial_state_needing_a_tensile_side_force_is_refused():
     assert np.tan(np.radians(32.0)) < exc.value.info[2] < MU
     point = hmicro.MaterialPoint(material(alpha0=40.0), stress=[-300e3, -150e3, -225e3, 0.0])
     np.testing.assert_allclose(point.stress[[0, 1]], [-300e3, -150e3], rtol=1e-11)
-    assert_no_tension(point)
+    check_hexagons(point)
 
 
 @pytest.mark.xfail(strict=True, reason="hm_hmodel:hmodel_fabric (the lead's file) still derives "
