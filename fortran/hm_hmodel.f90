@@ -11,7 +11,7 @@ module hm_hmodel
   use hm_directions, only: circle_directions
   use hm_substep, only: substep_count
   use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
-                        REGIME_OPEN, REGIME_STICK
+                        REGIME_OPEN, REGIME_STICK, hex_regime
   implicit none
   private
 
@@ -81,7 +81,7 @@ contains
     real(wp) :: pn(3, par%ndir), w(par%ndir), tk(par%ndir), l1k(par%ndir), l2k(par%ndir)
     real(wp) :: c0, s0, p, sstar(3), err(3), s1, s2, v, vsum, ssum(3), ratio, asum, perr
     integer :: k, it, n, ic
-    logical :: ok
+    logical :: ok, side
 
     info = 0.0_wp
     sig = 0.0_wp
@@ -104,7 +104,7 @@ contains
       do k = 1, n
         s1 = pn(1, k)*sstar(1) + pn(2, k)*sstar(2) + 2.0_wp*pn(3, k)*sstar(3)
         s2 = sstar(1) + sstar(2) - s1
-        call hex_init(hp, c0, s0, s1, s2, tk(k), l1k(k), l2k(k), ok, ratio)
+        call hex_init(hp, c0, s0, s1, s2, tk(k), l1k(k), l2k(k), ok, ratio, side)
         if (.not. ok .and. ratio < 0.0_wp) then
           status = HM_ERR_INITIAL_STRESS
           info = [sig0(1), sig0(2), sig0(3), -1.0_wp]
@@ -112,6 +112,8 @@ contains
         else if (.not. ok) then
           status = HM_ERR_INADMISSIBLE_INITIAL
           info = [real(k, wp), 180.0_wp*real(k - 1, wp)/real(n, wp), ratio, par%mu]
+          ! refused for a tensile side force (hm_hexagon: the side-force limit): -tan(alpha_0)
+          if (side) info(4) = -s0/c0
           return
         end if
         ! v and the principal stresses of hexagon k (Eqs 22-23 hold by construction)
@@ -466,13 +468,7 @@ contains
       d2(k) = l1 - 2.0_wp*d1(k)*c
       n1(k) = max(0.0_wp, par%kn*(par%d0 - d1(k)))
       n2(k) = max(0.0_wp, par%kn*(par%d0 - d2(k)))
-      if (n1(k) <= 0.0_wp .or. n2(k) <= 0.0_wp) then
-        regime(k) = REGIME_OPEN
-      else if (abs(t1(k)) >= par%mu*n1(k)*(1.0_wp - 1.0e-12_wp)) then
-        regime(k) = nint(sign(1.0_wp, t1(k)))
-      else
-        regime(k) = REGIME_STICK
-      end if
+      regime(k) = hex_regime(par%mu, c, s, n1(k), n2(k), t1(k))
       area = 0.5_wp*l2*(l1 + d2(k))
       e(k) = area/(2.0_wp*pi*par%rg**2) - 1.0_wp
     end do

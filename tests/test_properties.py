@@ -190,6 +190,8 @@ ISSUE_PROPS = np.array([1.0, 1e6, 5e5, 45.0, 32.0, 1e-3, 36.0, 200e3, 0.0, 0.0])
 
 @settings(max_examples=150)
 @given(props=hmodel_props(), incs=paths(4))
+@example(props=ISSUE_PROPS, incs=[np.array([2e-4, -1e-4, 0.0, 0.0])]*60)
+@example(props=ISSUE_PROPS, incs=[np.array([1e-3, 0.0, 0.0, 0.0])]*20)
 def test_hmodel_random_props_and_paths(props, incs):
     drive(props, 4, incs)
 
