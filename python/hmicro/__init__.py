@@ -25,14 +25,18 @@ from pathlib import Path
 
 from . import _kernel
 from ._errors import (ConfigurationError, IncrementError, InitialStateError, KernelError,
-                      StateError)
+                      OptionError, SpecError, StateError, UnitWarning)
 from .materials import HModel, MicroDirectional
 from .point import MaterialPoint
 from .driver import Driver, DriverError, Step, run
 from .results import Result
 from . import lab, stability
 
-__version__ = "0.1.0"
+try:
+    from importlib.metadata import PackageNotFoundError, version as _version
+    __version__ = _version("hmicro")
+except PackageNotFoundError:                     # running from a source tree, not installed
+    __version__ = "unknown"
 
 __all__ = [
     "HModel",
@@ -50,6 +54,9 @@ __all__ = [
     "InitialStateError",
     "IncrementError",
     "StateError",
+    "OptionError",
+    "SpecError",
+    "UnitWarning",
     "library_path",
     "include_path",
     "abaqus_source_path",

@@ -1,7 +1,10 @@
-"""Exceptions raised for kernel status codes.
+"""Exceptions and warnings of hmicro.
 
 Every failure of the Fortran kernel comes back as a status code; the messages are written by
 the kernel itself (``hm_material:material_message``), so Python and FE hosts say the same.
+The Python layer adds :class:`OptionError` (an option of the driver or of a lab test out of
+its range), :class:`SpecError` (a TOML specification that does not match the schema) and the
+:class:`UnitWarning` category (a value that is almost certainly in the wrong unit).
 """
 from __future__ import annotations
 
@@ -11,6 +14,9 @@ __all__ = [
     "InitialStateError",
     "IncrementError",
     "StateError",
+    "OptionError",
+    "SpecError",
+    "UnitWarning",
 ]
 
 
@@ -72,3 +78,62 @@ _CLASS_OF = {
 def error_class(name: str) -> type[KernelError]:
     """Exception class for a status name."""
     return _CLASS_OF.get(name, KernelError)
+
+
+class OptionError(ValueError):
+    """An option (of :class:`~hmicro.Driver`, a :class:`~hmicro.Step`, a lab test or the
+    command line) outside its range.
+
+    Attributes
+    ----------
+    option : str
+        The option's name (``'max_iter'``, ``'steps'``, ...).
+    value : object
+        The value given.
+    allowed : str
+        What is allowed (``'a whole number from 1 to 1000'``).
+    """
+
+    def __init__(self, option: str, value, allowed: str, problem: str | None = None):
+        self.option = option
+        self.value = value
+        self.allowed = allowed
+        self.problem = problem or f"{value!r} is not allowed"
+        super().__init__(f"{option}: {self.problem}; {allowed}")
+
+
+class SpecError(ValueError):
+    """A TOML test specification that does not match the schema (:mod:`hmicro.spec`).
+
+    The message reads ``FILE: [table] key: what is wrong; what is allowed``.
+
+    Attributes
+    ----------
+    path : str
+        The spec file.
+    table : str
+        The table (``'material'``, ``'step 2'``, ...), or ``''`` for the top level.
+    key : str
+        The key, or ``''`` when the problem concerns the whole table or file.
+    problem, allowed : str
+        What is wrong, and what is allowed.
+    """
+
+    def __init__(self, path, table: str, key: str, problem: str, allowed: str = ""):
+        self.path = str(path)
+        self.table = table
+        self.key = key
+        self.problem = problem
+        self.allowed = allowed
+        where = f"[{table}] " if table else ""
+        what = f"{key}: " if key else ""
+        tail = f"; {allowed}" if allowed else ""
+        super().__init__(f"{self.path}: {where}{what}{problem}{tail}")
+
+
+class UnitWarning(UserWarning):
+    """A value that is almost certainly in the wrong unit (radians for degrees, Pa for kPa,
+    a stiffness in kN/m beside a pressure in Pa, ...). The message names the likely unit.
+
+    Silence it with ``warnings.simplefilter("ignore", hmicro.UnitWarning)`` when the value
+    is meant; turn it into an error with ``"error"``."""

@@ -50,7 +50,8 @@ import numpy as np
 
 from . import _kernel
 from . import _kernelapi as K
-from ._errors import KernelError
+from . import _options as _opt
+from ._errors import KernelError, OptionError
 from ._progress import Progress
 from .point import MaterialPoint
 
@@ -159,9 +160,12 @@ class Step:
             raise ValueError(f"target must be {nc} finite numbers (components {names}), "
                              f"got {self.target!r}")
         self.target = tuple(tgt)
-        self.increments = int(self.increments)
-        if self.increments < 1:
-            raise ValueError("increments must be >= 1")
+        self.increments = _opt.whole("increments", self.increments, 1, _opt.MAX_INCREMENTS)
+        self.isochoric = _opt.flag("isochoric", self.isochoric)
+        self.relative = _opt.flag("relative", self.relative)
+        if self.proportional is not None:
+            self.proportional = _opt.real("proportional", self.proportional)
+        self.name = str(self.name)
         rows, vals = [], []
         if self.isochoric:
             rows.append([1.0, 1.0] + [0.0]*(nc - 2) if nc == 3 else [1.0]*3 + [0.0]*3)
@@ -225,20 +229,36 @@ class Driver:
         Initial stress, compression positive (instead of p0): in-plane 11, 22, 12 for a 2D
         material (sigma_33 = mean of 11 and 22), 11, 22, 33, 12, 13, 23 for a 3D one.
     tol : float
-        Newton tolerance on the stress-controlled components, relative to the stress scale
-        (default 1e-5: 2 Pa at 200 kPa). Stress targets are absolute at every increment, so
+        Newton tolerance on the stress-controlled components, relative to the stress scale,
+        in (0, 1) (default 1e-5: 2 Pa at 200 kPa). Stress targets are absolute at every increment, so
         the residuals do not accumulate; a tighter tolerance usually costs one more kernel
         call per increment (benchmarks/bench_driver.py).
     max_iter : int
-        Newton iterations per increment before a cutback.
+        Newton iterations per increment before a cutback, 1 to 1000.
     max_cutbacks : int
-        Successive halvings of one increment before giving up (2**max_cutbacks pieces).
+        Successive halvings of one increment before giving up (2**max_cutbacks pieces),
+        0 to 60.
     progress : bool
         Progress bar on standard error (off by default).
+
+    Raises
+    ------
+    OptionError
+        (a ValueError) for an option of the wrong type or out of its range, naming the
+        option and the range; a run of more than 10^6 increments is refused too.
+
+    Every recorded increment has converged: the stress-controlled components are within
+    the tolerance of their targets (checked again on the records, :class:`DriverError`
+    otherwise).
     """
 
     def __init__(self, material, p0: float | None = None, stress=None, tol: float = 1e-5,
                  max_iter: int = 25, max_cutbacks: int = 10, progress: bool = False):
+        self.tol = _opt.real("tol", tol, 0.0, 1.0, hi_open=True,
+                             allowed="a number > 0 and < 1 (relative to the stress scale)")
+        self.max_iter = _opt.whole("max_iter", max_iter, 1, _opt.MAX_ITER)
+        self.max_cutbacks = _opt.whole("max_cutbacks", max_cutbacks, 0, _opt.MAX_CUTBACKS)
+        self.progress = _opt.flag("progress", progress)
         self.material = material
         self.three_d = not getattr(material, "two_dimensional", True)
         nc = 6 if self.three_d else 3
@@ -259,10 +279,6 @@ class Driver:
             self.p0 = float(-np.mean(self.point.stress[:3]))
         else:
             self.p0 = float(-0.5*(self.point.stress[0] + self.point.stress[1]))
-        self.tol = float(tol)
-        self.max_iter = int(max_iter)
-        self.max_cutbacks = int(max_cutbacks)
-        self.progress = bool(progress)
         self._props = np.ascontiguousarray(material.props, dtype=np.float64)
         self._rec = {}
 
@@ -283,7 +299,13 @@ class Driver:
                 raise ValueError(f"step {i} ({s.name!r}) has {len(s.control)} components; the "
                                  f"{kind} material {type(self.material).__name__} takes "
                                  f"{len(self.components)} ({', '.join(self.components)})")
-        nrec = 1 + sum(s.increments for s in steps)
+        total = sum(s.increments for s in steps)
+        if total > _opt.MAX_INCREMENTS:
+            raise OptionError("increments", total,
+                              f"at most {_opt.MAX_INCREMENTS:,} increments in one run (all "
+                              "steps together; split longer histories into several runs)",
+                              f"{total:,} increments in {len(steps)} step(s) is too many")
+        nrec = 1 + total
         if isinstance(fabric_at, str):
             if fabric_at != "all":
                 raise ValueError("fabric_at must be a list of record indices or 'all'")
@@ -350,6 +372,7 @@ class Driver:
             g = np.zeros(max(nc, 1))
             g[:nc] = step._g
             n = step.increments
+            j_start = j
 
             def advance(fa, fb, m):
                 """m increments from fraction fa to fb in the kernel's point driver."""
@@ -412,6 +435,9 @@ class Driver:
                 if j in keep:
                     snaps[j] = statev.copy()
                 bar.update(j)
+            if S:
+                self._check_converged(istep, step, rec_stress, j_start, j, sig0, sig_end, S,
+                                      atol, scale, bar)
         dd = np.array(ddf)
         bar.close()
 
@@ -423,6 +449,22 @@ class Driver:
                                    rec_step, rec_iter, rec_cut, snaps, meta, rec_tol)
 
     # ----------------------------------------------------------------- failures --
+    @staticmethod
+    def _check_converged(istep, step, rec_stress, j0, j1, sig0, sig_end, S, atol, scale, bar):
+        """Every record of the step meets its stress targets (a guard: the kernel's point
+        driver only returns converged increments; an unconverged one is never recorded)."""
+        n = step.increments
+        f = (np.arange(j0 + 1, j1 + 1) - j0)/n
+        tgt = sig0[S][None, :] + f[:, None]*(sig_end[S] - sig0[S])[None, :]
+        res = np.abs(rec_stress[j0 + 1:j1 + 1][:, S] - tgt).max(axis=1, initial=0.0)
+        bad = np.flatnonzero(~(res <= atol + 1e-9*scale))
+        if bad.size:
+            bar.close()
+            k = int(bad[0]) + 1
+            raise DriverError(istep, step.name, k,
+                              f"not converged: stress residual {res[bad[0]]:.3g} above the "
+                              f"tolerance {atol:.3g}; the increment was not recorded")
+
     def _failure(self, status, info):
         """(reason, recoverable, KernelError or None) for a failed increment."""
         if status == _DRV_NO_CONVERGENCE:

@@ -22,6 +22,7 @@ from typing import Sequence
 
 import numpy as np
 
+from . import _options as _opt
 from .driver import Driver, Step
 
 __all__ = ["isotropic", "drained_biaxial", "undrained_biaxial", "proportional_strain",
@@ -98,6 +99,7 @@ def isotropic(material, p0=None, p1: float = 400e3, steps: int = 100, unload: bo
     """Isotropic compression from p0 to p1 (sigma1 = sigma2, and sigma3 for a 3D material; no
     shear strain), optionally unloaded back to p0 in as many increments."""
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     if _is_3d(material):
         st = [Step("SSSEEE", (p1, p1, p1, 0.0, 0.0, 0.0), steps, name="isotropic loading")]
         if unload:
@@ -132,6 +134,7 @@ def drained_biaxial(material, p0=None, axial_strain: float = 0.10, steps: int = 
     """
     _need_2d(material, "drained_biaxial", "drained_triaxial")
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     sgn = -1.0 if extension else 1.0
     if unload_reload is None:
         st = [Step("ESE", (sgn*axial_strain, p0, 0.0), steps, name="axial loading")]
@@ -153,6 +156,7 @@ def undrained_biaxial(material, p0=None, axial_strain: float = 0.05, steps: int 
     """Undrained (isochoric) biaxial test: deps_1 + deps_2 = 0, axial strain control."""
     _need_2d(material, "undrained_biaxial", "undrained_triaxial")
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     sgn = -1.0 if extension else 1.0
     st = [Step("EFE", (sgn*axial_strain, 0.0, 0.0), steps, isochoric=True,
                name="isochoric loading")]
@@ -166,6 +170,7 @@ def proportional_strain(material, p0=None, R: float = -1.0, axial_strain: float 
     """Proportional strain path deps_2 = R deps_1 after isotropic loading (paper Fig. 15);
     R = -1 is the undrained (isochoric) test. The conjugate stress is sigma1 + R sigma2."""
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     st = [Step("EFE", (axial_strain, 0.0, 0.0), steps, proportional=R,
                name=f"proportional R={R:g}")]
     test = dict(name="proportional_strain", p0=p0, R=R, axial_strain=axial_strain,
@@ -180,6 +185,7 @@ def oedometer(material, p0=None, axial_strain: float = 0.01, steps: int = 200,
     unloaded to the axial stress ``unload_to`` (stress control on sigma1, lateral strain still
     zero)."""
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     if _is_3d(material):
         st = [Step("EEEEEE", (axial_strain, 0, 0, 0, 0, 0), steps, name="oedometric loading")]
         if unload_to is not None:
@@ -200,7 +206,9 @@ def cyclic(material, p0=None, amplitude: float = 0.002, cycles: int = 3,
     """Axial-strain cycles 0 -> +a -> -a -> ... -> 0 (``cycles`` full cycles), lateral stress
     held at p0 (drained) or isochoric (undrained)."""
     p0 = _p0(material, p0)
+    steps_per_cycle = _opt.whole("steps_per_cycle", steps_per_cycle, 1, _opt.MAX_INCREMENTS)
     q = max(1, steps_per_cycle//4)
+    cycles = _opt.whole("cycles", cycles, 1, _opt.MAX_INCREMENTS//(4*q))
     ctl, kw = ("ESE", {}) if drained else ("EFE", {"isochoric": True})
     lat = p0 if drained else 0.0
     st = []
@@ -227,6 +235,7 @@ def drained_triaxial(material, p0=None, axial_strain: float = 0.10, steps: int =
     """
     _need_3d(material, "drained_triaxial", "drained_biaxial")
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     sgn = -1.0 if extension else 1.0
     z = (0.0, 0.0, 0.0)
     if unload_reload is None:
@@ -252,6 +261,7 @@ def undrained_triaxial(material, p0=None, axial_strain: float = 0.05, steps: int
     shear strain."""
     _need_3d(material, "undrained_triaxial", "undrained_biaxial")
     p0 = _p0(material, p0)
+    steps = _opt.whole("steps", steps, 1, _opt.MAX_INCREMENTS)
     sgn = -1.0 if extension else 1.0
     st = [Step("EFFEEE", (sgn*axial_strain, 0, 0, 0, 0, 0), steps, isochoric=True,
                constraints=[((0, 1, -1, 0, 0, 0), 0.0)], name="isochoric loading")]

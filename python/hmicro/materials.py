@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernelapi as K
+from . import _units
 
 __all__ = ["HModel", "MicroDirectional", "MODEL_HMICRO", "MODEL_MICRODIR"]
 
@@ -39,7 +40,9 @@ class HModel:
     de_max : float
         Largest strain increment accepted (larger: cutback); 0: kernel default 0.05.
 
-    Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
+    Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa). Angles that look
+    like radians (below 1.6) and a stiffness number kn/(2 rg p0) far from the paper's raise a
+    :class:`~hmicro.UnitWarning` naming the likely unit (:mod:`hmicro._units`).
     """
 
     kn: float
@@ -56,6 +59,9 @@ class HModel:
     model = MODEL_HMICRO
 
     def __post_init__(self):
+        _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod
@@ -144,6 +150,9 @@ class MicroDirectional:
     model = MODEL_MICRODIR
 
     def __post_init__(self):
+        _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod

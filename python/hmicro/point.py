@@ -5,6 +5,7 @@ import numpy as np
 
 from . import _kernel
 from . import _kernelapi as K
+from . import _units
 
 __all__ = ["MaterialPoint"]
 
@@ -25,8 +26,11 @@ class MaterialPoint:
         Initial stress (tension positive, NTENS components). The hexagons are initialised from
         its in-plane part, as an FE host's geostatic stress would be.
     p0 : float, optional
-        Initial isotropic pressure (compression positive); used when ``stress`` is not given.
-        Defaults to the material's ``p0``.
+        Initial isotropic pressure (compression positive, > 0); used when ``stress`` is not
+        given. Defaults to the material's ``p0``. A pressure that is not > 0 is refused
+        (ValueError): the point never starts from a pressure that was not given.
+        An all-zero ``stress`` follows the UMAT rule for hosts without initial conditions:
+        the kernel starts from the material's P0 (refused when that is 0).
     ntens : int, optional
         4 (plane strain; axisymmetric for a 3D material) or 6 (3D, or 3D-expanded plane strain
         as CalculiX passes). Default: 4 for the 2D H-model, 6 for a 3D material.
@@ -35,6 +39,15 @@ class MaterialPoint:
     ------
     ConfigurationError, InitialStateError
         When the material or the initial state is not admissible (the kernel's message).
+    ValueError
+        When neither ``p0`` nor ``stress`` is given and the material's ``p0`` is 0, or when
+        ``p0`` is not a positive finite number.
+
+    Warns
+    -----
+    UnitWarning
+        When the pressure and the contact stiffness look like different units (200 typed
+        for 200 kPa in Pa, say).
     """
 
     def __init__(self, material, stress=None, p0: float | None = None,
@@ -48,12 +61,26 @@ class MaterialPoint:
         self._ndi, self._nshr = _LAYOUT[ntens]
         self._props = np.ascontiguousarray(material.props, dtype=np.float64)
         if stress is None:
-            p = material.p0 if p0 is None else p0
+            if p0 is None:
+                p = float(material.p0)
+                if not p > 0:
+                    raise ValueError("MaterialPoint: no initial pressure: give p0 (> 0, "
+                                     "compression positive) or stress, or a material with "
+                                     f"p0 > 0 ({type(material).__name__}.p0 = {material.p0:g})")
+            else:
+                p = float(p0)
+                if not (p > 0 and np.isfinite(p)):
+                    raise ValueError(f"MaterialPoint: p0 = {p0!r} is not a confining "
+                                     "pressure: give a finite p0 > 0 (compression positive, "
+                                     "in the material's stress unit)")
             stress = np.zeros(ntens)
-            stress[:3] = -float(p)
+            stress[:3] = -p
         self.stress = np.array(stress, dtype=np.float64)
         if self.stress.shape != (ntens,):
             raise ValueError(f"stress must have {ntens} components, got shape {self.stress.shape}")
+        pm = -float(np.mean(self.stress[:3]))
+        if pm > 0 and pm != material.p0:
+            _units.check_pressure(material, pm, "p0", stacklevel=3)
         self.statev = np.zeros(material.nstatv, dtype=np.float64)
         self.strain = np.zeros(ntens, dtype=np.float64)
         self.ddsdde = np.zeros((ntens, ntens), order="F")
