@@ -125,7 +125,7 @@ class SpecError(ValueError):
         self.key = key
         self.problem = problem
         self.allowed = allowed
-        where = f"[{table}] " if table else ""
+        where = (table if table.startswith("[") else f"[{table}]") + " " if table else ""
         what = f"{key}: " if key else ""
         tail = f"; {allowed}" if allowed else ""
         super().__init__(f"{self.path}: {where}{what}{problem}{tail}")

@@ -3,73 +3,102 @@
   hmicro biaxial [--out DIR]     the paper's drained biaxial test (Table 2), CSV + PNG
   hmicro run SPEC.toml           run a test specification (see hmicro.spec)
   hmicro paper --out DIR         the paper's sections 2 and 3.2: figures (PNG), tables (markdown)
+  hmicro layout [--markdown]     PROPS and STATEV tables and an input-deck snippet
+  hmicro calculix build|decks    CalculiX with the hmicro UMAT compiled in
+
+A user mistake (a spec that does not match the schema, a parameter out of range, a missing
+file, an output folder that cannot be written) is one line on standard error,
+``hmicro: error: ...``, and exit status 2; ``--debug`` shows the traceback instead. Values that
+look like a unit slip print ``hmicro: warning: ...`` (:class:`hmicro.UnitWarning`).
 """
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from . import lab
-from .materials import HModel
+__all__ = ["main", "COMMANDS", "UsageError"]
 
-__all__ = ["main"]
-
-
-def _write_csv(path: Path, data: dict, units: dict) -> None:
-    keys = list(data)
-    with open(path, "w", newline="") as fh:
-        fh.write("# hmicro drained biaxial test, H-microdirectional model, Table 2 of the paper\n")
-        fh.write("# soil-mechanics convention: compression positive; stresses in Pa\n")
-        w = csv.writer(fh)
-        w.writerow([f"{k} [{units[k]}]" for k in keys])
-        for row in zip(*(data[k] for k in keys)):
-            w.writerow([f"{x + 0.0:.10g}" for x in row])
+#: exit status of a user mistake (argparse's convention)
+EXIT_USAGE = 2
 
 
-def _plot(path: Path, data: dict, p0: float) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(100*data["axial_strain"], data["q"]/1e3)
-    ax[0].set_xlabel("axial strain (%)")
-    ax[0].set_ylabel("q = sigma1 - sigma2 (kPa)")
-    ax[0].set_title(f"drained biaxial, p0 = {p0/1e3:g} kPa (paper Fig. 9)")
-    ax[1].plot(100*data["axial_strain"], 100*data["volumetric_strain"])
-    ax[1].set_xlabel("axial strain (%)")
-    ax[1].set_ylabel("volumetric strain (%), contraction > 0")
-    ax[1].set_title("paper Fig. 10")
-    for a in ax:
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+class UsageError(Exception):
+    """A user mistake found by a command; printed as one line, exit status 2."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``hmicro: error: ...``, status 2)."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"hmicro: error: {self.prog}: {message} "
+                              f"(see {self.prog} --help)\n")
+
+
+def _material_error(exc, options: dict) -> UsageError:
+    """A kernel error on a material built from command-line options, naming the option."""
+    from .spec import _kernel_key
+    key = _kernel_key(str(exc))
+    opt = options.get(key)
+    return UsageError(f"{opt}: {exc}" if opt else str(exc))
+
+
+def _out_dir(path: str, option: str = "--out") -> Path:
+    out = Path(path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{option} {path}: cannot create the folder: {exc.strerror}; give a "
+                         "writable folder") from exc
+    import os
+    if not os.access(out, os.W_OK):
+        raise UsageError(f"{option} {path}: the folder is not writable; give a writable "
+                         "folder")
+    return out
+
+
+# ---------------------------------------------------------------- commands --
 def cmd_biaxial(args) -> int:
-    mat = HModel.paper_table2(rg=args.rg, ndir=args.ndir)
-    res = lab.drained_biaxial(mat, p0=args.p0, axial_strain=args.axial_strain,
-                              steps=args.steps, progress=args.progress)
-    keys = ("axial_strain", "lateral_strain", "volumetric_strain", "sigma1", "sigma2", "p",
-            "q", "void_ratio")
-    data = {k: res[k] for k in keys}
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    units = {"axial_strain": "-", "lateral_strain": "-", "volumetric_strain": "-",
-             "sigma1": "Pa", "sigma2": "Pa", "p": "Pa", "q": "Pa", "void_ratio": "-"}
-    _write_csv(out / "drained_biaxial.csv", data, units)
-    _plot(out / "drained_biaxial.png", data, args.p0)
-    i = int(np.argmax(data["q"]))
-    s1, s2 = data["sigma1"][i], data["sigma2"][i]
+    from . import lab
+    from ._errors import KernelError, OptionError
+    from .materials import HModel
+    try:
+        mat = HModel.paper_table2(rg=args.rg, ndir=args.ndir)
+    except KernelError as exc:
+        raise _material_error(exc, {"rg": "--rg", "ndir": "--ndir"}) from exc
+    if not args.p0 > 0:
+        raise UsageError(f"--p0 {args.p0:g}: the confining pressure must be > 0 (Pa, "
+                         "compression positive), e.g. --p0 200e3")
+    out = _out_dir(args.out)
+    try:
+        res = lab.drained_biaxial(mat, p0=args.p0, axial_strain=args.axial_strain,
+                                  steps=args.steps, progress=args.progress)
+    except OptionError as exc:
+        raise UsageError(f"--{exc.option.replace('_', '-')} {exc.value}: {exc.problem}; "
+                         f"{exc.allowed}") from exc
+    except KernelError as exc:
+        raise _material_error(exc, {"p0": "--p0", "alpha0": "--p0"}) from exc
+    csv_path = out / "drained_biaxial.csv"
+    res.to_csv(csv_path)
+    written = [csv_path]
+    png = out / "drained_biaxial.png"
+    try:
+        from .plotting import plot_result
+        plot_result(res, png, title=f"drained biaxial compression, p0 = {args.p0/1e3:g} kPa "
+                                    "(paper Figs 9 and 10)")
+        written.append(png)
+    except ImportError:
+        print("hmicro: warning: matplotlib is not installed, no figure written "
+              "(pip install matplotlib)", file=sys.stderr)
+    i = int(np.argmax(res.q))
+    s1, s2 = res.sigma1[i], res.sigma2[i]
     phi = np.degrees(np.arcsin((s1 - s2)/(s1 + s2)))
-    print(f"peak q = {data['q'][i]/1e3:.1f} kPa at axial strain {100*data['axial_strain'][i]:.2f} %"
+    print(f"peak q = {res.q[i]/1e3:.1f} kPa at axial strain {100*res.axial_strain[i]:.2f} %"
           f" (phi_m = {phi:.1f} deg; paper: about 2 %, 31 deg)")
-    print(f"wrote {out/'drained_biaxial.csv'} and {out/'drained_biaxial.png'}")
+    print(f"wrote {' and '.join(map(str, written))}")
     return 0
 
 
@@ -88,16 +117,14 @@ def cmd_run(args) -> int:
 
 def cmd_paper(args) -> int:
     from .paper import reproduce
-    out = Path(args.out)
+    out = _out_dir(args.out)
     reproduce(out, quick=args.quick)
     print((out / "paper_results.md").read_text())
     print(f"wrote figures and paper_results.md in {out}")
     return 0
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="hmicro", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
+def _add_biaxial(sub) -> None:
     b = sub.add_parser("biaxial", help="drained biaxial test of the paper (Table 2), CSV + PNG")
     b.add_argument("--out", default="results", help="output directory")
     b.add_argument("--p0", type=float, default=200e3, help="confining pressure (Pa)")
@@ -107,19 +134,96 @@ def main(argv=None) -> int:
     b.add_argument("--ndir", type=int, default=90)
     b.add_argument("--progress", action="store_true", help="progress bar on stderr")
     b.set_defaults(func=cmd_biaxial)
+
+
+def _add_run(sub) -> None:
     r = sub.add_parser("run", help="run a TOML test specification")
     r.add_argument("spec", help="TOML file (see examples/drained_biaxial.toml)")
     r.add_argument("--progress", action="store_true", help="progress bar on stderr")
     r.set_defaults(func=cmd_run)
+
+
+def _add_paper(sub) -> None:
     p = sub.add_parser("paper", help="the paper's sections 2 and 3.2: figures and tables")
     p.add_argument("--out", default="paper", help="output directory")
     p.add_argument("--quick", action="store_true",
                    help="36 directions, fewer increments (seconds; numbers move a little)")
     p.set_defaults(func=cmd_paper)
+
+
+def _add_fe(sub) -> None:
     from .fe.cli import add_fe_commands      # calculix build, layout
     add_fe_commands(sub)
-    args = parser.parse_args(argv)
-    return args.func(args)
+
+
+#: Sub-command registration: each entry adds its parser(s) to the argparse sub-parsers and sets
+#: ``func``; a new command is one more function in this list.
+COMMANDS = [_add_biaxial, _add_run, _add_paper, _add_fe]
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("hmicro")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="hmicro", description=__doc__,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"hmicro {_version()}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the traceback of an error instead of one line")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for add in COMMANDS:
+        add(sub)
+    for p in sub.choices.values():               # --debug after the command name too
+        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="show the traceback of an error instead of one line")
+    return parser
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _error_text(exc: BaseException) -> str:
+    """One line for a user mistake: the package's exceptions carry their own context."""
+    if isinstance(exc, OSError) and exc.filename is not None:
+        return f"{exc.filename}: {exc.strerror or exc}"
+    return _one_line(str(exc)) or type(exc).__name__
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"hmicro: warning: {_one_line(message)}", file=sys.stderr)
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit status (0, or 2 for a user mistake)."""
+    from ._errors import KernelError, OptionError, SpecError, UnitWarning
+    from .driver import DriverError
+    from .fe.calculix import CalculixError
+    args = _parser().parse_args(argv)
+    debug = getattr(args, "debug", False)
+    user_errors = (SpecError, OptionError, KernelError, DriverError, CalculixError, UsageError,
+                   OSError, ValueError)
+    with warnings.catch_warnings():
+        warnings.simplefilter("default", UnitWarning)
+        if not debug:
+            warnings.showwarning = _show_warning
+        try:
+            return args.func(args)
+        except user_errors as exc:
+            if debug:
+                raise
+            print(f"hmicro: error: {_error_text(exc)}", file=sys.stderr)
+            return EXIT_USAGE
+        except KeyboardInterrupt:
+            if debug:
+                raise
+            print("hmicro: interrupted", file=sys.stderr)
+            return 130
 
 
 if __name__ == "__main__":

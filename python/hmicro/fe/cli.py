@@ -33,11 +33,19 @@ def _calculix(args) -> int:
 
 def _layout(args) -> int:
     from . import layout as L
+    from .._errors import KernelError
+    from ..cli import UsageError
     from ..materials import HModel
+    try:
+        mat = HModel.paper_table2(ndir=args.ndir)
+    except KernelError as exc:
+        raise UsageError(f"--ndir {args.ndir}: {exc}") from exc
     if args.markdown:
         print(L.layout_markdown(args.ndir))
+        print("\nInput-deck snippet (Table 2, SI units; CalculiX and Abaqus):\n\n```")
+        print(L.deck_snippet(mat))
+        print("```")
     else:
-        mat = HModel.paper_table2(ndir=args.ndir)
         for i, n, u, d, v in L.props_table(mat):
             print(f"PROPS({i:2d}) {n:8s} {u:14s} {d}")
         for i, n, m in L.statev_table(args.ndir):
@@ -59,5 +67,5 @@ def add_fe_commands(sub) -> None:
     c.set_defaults(func=_calculix)
     lay = sub.add_parser("layout", help="PROPS and STATEV tables and the deck snippet")
     lay.add_argument("--markdown", action="store_true", help="Markdown tables (for the docs)")
-    lay.add_argument("--ndir", type=int, default=90)
+    lay.add_argument("--ndir", type=int, default=90, help="hexagon directions, 4 to 720")
     lay.set_defaults(func=_layout)
