@@ -75,10 +75,18 @@ def check_pressure(material, p: float, what: str = "p0", stacklevel: int = 2) ->
     else:
         form = f"kn*dens/{what} = {r:.3g} (kn = {material.kn:g}, dens = {material.dens:g})"
         table = "Table 1"
+    def plausible(x):
+        return ref/RATIO_FACTOR <= x <= ref*RATIO_FACTOR
+
     if r > RATIO_FACTOR*ref:
-        if p < 1.0e3:
+        if p < 1.0e3 and plausible(r/1e3):
             likely = (f"{what} = {p:g} looks like kPa typed as Pa: {p:g} kPa is "
                       f"{what} = {p*1e3:g} Pa")
+        elif p < 1.0e3 and plausible(r/1e6):
+            likely = (f"{what} = {p:g} looks like MPa typed as Pa: {p:g} MPa is "
+                      f"{what} = {p*1e6:g} Pa")
+        elif p < 1.0e3:
+            likely = "the pressure is far too small for the contact stiffness"
         else:
             likely = ("the stiffness looks too large for the pressure: kn in N/mm typed as "
                       "N/m, or the pressure in kPa or MPa beside a stiffness in N/m?")

@@ -9,6 +9,7 @@ docs/microdir.md, not refitted here). Where ours differ from the paper's, the no
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from . import lab
 from . import stability as stab
+from ._errors import UnitWarning
 from .materials import HModel, MicroDirectional
 from .point import MaterialPoint
 
@@ -85,12 +87,15 @@ def compute(material: HModel | None = None, quick: bool = False) -> PaperRuns:
     amin, amax = mat.alpha0_range()
     alphas = np.linspace(math.ceil(amin*10)/10 + 0.1, min(amax, 59.9), 8 if quick else 25)
     e_kernel = []
-    for a in alphas:
-        m = HModel(kn=mat.kn, kt=mat.kt, phi_g=mat.phi_g, alpha0=float(a), rg=mat.rg,
-                   ndir=mat.ndir)
-        e_kernel.append(MaterialPoint(m, p0=1.0).void_ratio)
+    with warnings.catch_warnings():
+        # p0 = 1 Pa on purpose (the rigid-grain geometry of Eq. 24), not a unit slip
+        warnings.simplefilter("ignore", UnitWarning)
+        for a in alphas:
+            m = HModel(kn=mat.kn, kt=mat.kt, phi_g=mat.phi_g, alpha0=float(a), rg=mat.rg,
+                       ndir=mat.ndir)
+            e_kernel.append(MaterialPoint(m, p0=1.0).void_ratio)
+        num["e0_table2"] = MaterialPoint(mat, p0=1.0).void_ratio
     out.fig8 = {"alpha0": alphas, "e_kernel": np.array(e_kernel), "amin": amin, "amax": amax}
-    num["e0_table2"] = MaterialPoint(mat, p0=1.0).void_ratio
 
     # Figs 9-11: drained compression, fabric at 2 % axial strain
     comp = lab.drained_biaxial(mat, p0, 0.10, n, fabric_at=(0.0, 0.02))

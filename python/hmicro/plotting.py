@@ -22,17 +22,36 @@ def _save(fig, path):
     _plt().close(fig)
 
 
-def plot_result(res, path, title: str = "") -> None:
-    """q and volumetric strain against axial strain, and the stress path (kPa, %)."""
+def _stress_scale(unit: str) -> tuple[float, str]:
+    """Display factor and unit for stresses given in ``unit``: Pa is shown in kPa, any other
+    unit as it is."""
+    if unit == "Pa":
+        return 1e-3, "kPa"
+    return 1.0, unit
+
+
+def plot_result(res, path, title: str = "", stress_unit: str | None = None) -> None:
+    """q and volumetric strain against axial strain, and the stress path.
+
+    Strains in %; stresses in kPa when the result's stress unit is Pa, else in that unit
+    (``res.units["q"]``; ``stress_unit`` overrides it, e.g. ``"kPa"`` for a material given in
+    kN/m, m, kPa). The axis labels follow the result: 2D (biaxial, p = (s1 + s2)/2,
+    q = s1 - s2) or 3D (triaxial, p = (s1 + 2 s3)/3, q = s1 - s3).
+    """
     plt = _plt()
+    unit = stress_unit or res.units.get("q", "Pa")
+    f, u = _stress_scale(unit)
+    three_d = getattr(res, "ntens", 4) == 6
+    qlab = "q = s1 - s3" if three_d else "q = s1 - s2"
+    plab = "p = (s1 + 2 s3)/3" if three_d else "p = (s1 + s2)/2"
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
     e1 = 100*res.axial_strain
-    ax[0].plot(e1, res.q/1e3)
-    ax[0].set(xlabel="axial strain (%)", ylabel="q = s1 - s2 (kPa)")
+    ax[0].plot(e1, f*res.q)
+    ax[0].set(xlabel="axial strain (%)", ylabel=f"{qlab} ({u})")
     ax[1].plot(e1, 100*res.volumetric_strain)
     ax[1].set(xlabel="axial strain (%)", ylabel="volumetric strain (%), contraction > 0")
-    ax[2].plot(res.p/1e3, res.q/1e3)
-    ax[2].set(xlabel="p = (s1 + s2)/2 (kPa)", ylabel="q (kPa)")
+    ax[2].plot(f*res.p, f*res.q)
+    ax[2].set(xlabel=f"{plab} ({u})", ylabel=f"q ({u})")
     for a in ax:
         a.grid(alpha=0.3)
     if title:
@@ -99,10 +118,11 @@ def paper_figures(pr, out) -> list[Path]:
     ax.set_rorigin(allv.min() - 4.0)
     ax.set_ylim(allv.min() - 1.0, allv.max() + 0.5)
     ax.set_rticks(np.round(np.linspace(allv.min(), allv.max(), 3), 1))
-    ax.set_rlabel_position(60)
+    ax.set_rlabel_position(112.5)                 # between the 90 and 135 deg labels
     ax.set_title("Fig. 11: opening angle alpha (deg) against direction theta\n"
                  "(axial direction x1 at theta = 0)", fontsize=9)
-    ax.legend(fontsize=7, loc="lower left")
+    # below the polar axes, clear of the angle labels
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3)
     files.append(out / "fig11_opening_angle.png")
     _save(fig, files[-1])
 
@@ -128,21 +148,31 @@ def paper_figures(pr, out) -> list[Path]:
         r_ = R[f"p{int(p/1e3)}"]
         ax[0].plot(100*r_.axial_strain, r_.q/r_.p, label=f"{p/1e3:g} kPa")
     lg = R["compression_long"]
-    ax[1].plot(100*lg.axial_strain, lg.q/lg.p, label="q/p, 200 kPa")
-    ax[1].plot(100*lg.axial_strain, lg.fraction_open, label="fraction of open hexagons")
+    l1, = ax[1].plot(100*lg.axial_strain, lg.q/lg.p, "C0-", label="q/p, 200 kPa (left axis)")
+    ax1r = ax[1].twinx()                          # a second quantity: its own labelled axis
+    l2, = ax1r.plot(100*lg.axial_strain, lg.fraction_open, "C1-",
+                    label="fraction of open hexagons (right axis)")
+    ax1r.set_ylabel("fraction of open hexagons (-)", color="C1")
+    ax1r.tick_params(axis="y", colors="C1")
+    ax1r.set_ylim(0, 1.05)
+    ax[1].set_ylabel("q/p = 2(s1 - s2)/(s1 + s2)", color="C0")
+    ax[1].tick_params(axis="y", colors="C0")
+    ax[1].set_ylim(0, None)
     ax[0].axhline(1.0, color="grey", ls=":", label="paper's residual value")
     ax[0].set(xlabel="axial strain (%)", ylabel="q/p = 2(s1 - s2)/(s1 + s2)",
               title="Fig. 14: stress ratio at 100-400 kPa")
-    ax[1].set(xlabel="axial strain (%)", title="no residual plateau: the run continued to 50 %")
+    ax[1].set(xlabel="axial strain (%)", title="200 kPa continued to 50 %: no residual plateau")
+    ax[0].legend(fontsize=8)
+    ax[1].legend(handles=[l1, l2], fontsize=8, loc="center right")
     for x in ax:
         x.grid(alpha=0.3)
-        x.legend(fontsize=8)
     files.append(out / "fig14_stress_ratio.png")
     _save(fig, files[-1])
 
     # Fig. 15 and the second-order work along its paths
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.4))
     fig2, ax2 = plt.subplots(1, 2, figsize=(10, 4))
+    eig_lo, eig_hi = [], []
     for r in FIG15_R:
         r_ = R[f"R{r:g}"]
         cs = stab.conjugate_stress(r_, r)
@@ -150,26 +180,42 @@ def paper_figures(pr, out) -> list[Path]:
         ax[1].plot(r_.p/1e3, r_.q/1e3, label=f"R = {r:g}")
         ip = stab.limit_state(r_, r)
         if ip is not None:
-            ax[0].plot(100*r_.axial_strain[ip], cs[ip]/1e3, "k.")
+            ax[0].plot(100*r_.axial_strain[ip], cs[ip]/1e3, "k.", ms=7, zorder=3)
         w = stab.second_order_work(r_)
         ax2[0].plot(100*r_.axial_strain[1:], w, label=f"R = {r:g}")
-        ax2[1].plot(100*r_.axial_strain, stab.tangent_spectrum(r_)["min_eig"]/1e6,
-                    label=f"R = {r:g}")
-    ax[0].set(xlabel="axial strain (%)", ylabel="s1 + R s2 (kPa)", ylim=(0, None),
-              title="Fig. 15: proportional strain paths deps2 = R deps1 (dots: limit states)")
-    ax[1].set(xlabel="p (kPa)", ylabel="q (kPa)", title="stress paths")
-    ax[0].set_ylim(0, 1500)
+        me = stab.tangent_spectrum(r_)["min_eig"]/1e6
+        ax2[1].plot(100*r_.axial_strain, me, label=f"R = {r:g}")
+        eig_lo.append(float(np.nanmin(me)))
+        eig_hi.append(float(np.nanmax(me)))
+    ax[0].plot([], [], "k.", ms=7, label="limit state (peak)")
+    # every curve on the scale (R = -1 rises to several MPa): symmetric log above 100 kPa
+    ax[0].set_yscale("symlog", linthresh=100.0, linscale=1.0)
+    ax[0].set_ylim(0, None)
+    ax[0].set(xlabel="axial strain (%)", ylabel="s1 + R s2 (kPa, log scale above 100)",
+              title="Fig. 15: strain paths deps2 = R deps1")
+    ax[1].set(xlabel="p = (s1 + s2)/2 (kPa)", ylabel="q = s1 - s2 (kPa)",
+              title="stress paths")
     ax2[0].axhline(0, color="k", lw=0.8)
     ax2[0].set(xlabel="axial strain (%)", ylabel="d2W / (|dsigma| |deps|)",
-               title="normalised second-order work along the Fig. 15 paths")
+               title="second-order work, Fig. 15 paths")
     ax2[1].axhline(0, color="k", lw=0.8)
+    # the first increments are elastic (tens of MPa): symmetric log scale above 1 MPa
+    ax2[1].set_yscale("symlog", linthresh=1.0)
+    lo_, hi_ = min(eig_lo), max(eig_hi)
+    ax2[1].set_ylim(lo_ - 0.5*abs(lo_), hi_ + 0.5*abs(hi_))
     ax2[1].set(xlabel="axial strain (%)", ylabel="smallest eigenvalue of K^s (MPa)",
-               title="symmetric part of the tangent")
+               title="tangent, symmetric part (log beyond 1 MPa)")
     for x in list(ax) + list(ax2):
         x.grid(alpha=0.3)
+    for x in ax2:
         x.legend(fontsize=7)
+    # one legend for both panels, below them, clear of the curves
+    h, lab_ = ax[0].get_legend_handles_labels()
+    fig.legend(h, lab_, loc="lower center", ncol=len(h), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     files.append(out / "fig15_proportional.png")
-    _save(fig, files[-1])
+    fig.savefig(files[-1], dpi=120)
+    plt.close(fig)
     files.append(out / "fig15_second_order_work.png")
     _save(fig2, files[-1])
 
@@ -185,9 +231,11 @@ def paper_figures(pr, out) -> list[Path]:
         ax.plot([b, b], [-1, 1], "g-", label="path direction, R = -1.5")
         ax.set_rmin(-1)
         ax.set_rmax(1)
+        ax.set_rticks([-0.5, 0.0, 0.5, 1.0])
+        ax.set_rlabel_position(112.5)             # clear of the curve and the angle labels
         ax.set_title("normalised d2W for strain probes (eps1, eps2)\n"
-                     "at the limit state of R = -1.5", fontsize=9)
-        ax.legend(fontsize=7, loc="lower left")
+                     "at the limit state of R = -1.5 (radius: d2W, centre -1)", fontsize=9)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
         files.append(out / "fig15_envelope.png")
         _save(fig, files[-1])
     return files
