@@ -4,6 +4,22 @@ import pytest
 import hmicro
 
 
+def pytest_report_header(config):
+    """Say up front whether the CalculiX tests will first build ccx (a minute or more)."""
+    try:
+        from hmicro.fe import calculix as C
+        import os
+        if os.environ.get("HMICRO_CCX"):
+            return f"hmicro: CalculiX from HMICRO_CCX={os.environ['HMICRO_CCX']}"
+        exe = C.cached_ccx()
+    except Exception as exc:                      # the header must never fail the run
+        return f"hmicro: CalculiX cache not checked ({exc})"
+    if exe is None:
+        return ("hmicro: no cached CalculiX build for this kernel: tests/test_calculix.py "
+                "builds it first (about 70-90 s on 2 cores, then cached)")
+    return f"hmicro: CalculiX build cached at {exe}"
+
+
 @pytest.fixture(scope="session")
 def table2():
     """Table 2 of the paper (SI), rg = 1 mm, 90 directions."""

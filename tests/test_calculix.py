@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 
 import numpy as np
 import pytest
@@ -19,9 +20,24 @@ from hmicro.fe import calculix as C
 REQUIRE = os.environ.get("HMICRO_REQUIRE_CCX") == "1"
 
 
+def _notice(config, text: str) -> None:
+    """A line on the terminal now, whatever the output capture (-s or not)."""
+    tr = config.pluginmanager.get_plugin("terminalreporter")
+    capman = config.pluginmanager.get_plugin("capturemanager")
+    if tr is not None and capman is not None:
+        with capman.global_and_fixture_disabled():    # past the fd capture of the fixture
+            tr.write_line("")
+            tr.write_line(text, yellow=True, bold=True)
+    else:
+        print(text, file=sys.__stderr__, flush=True)
+
+
 @pytest.fixture(scope="session")
-def ccx():
+def ccx(pytestconfig):
     try:
+        if not os.environ.get("HMICRO_CCX") and C.cached_ccx() is None:
+            _notice(pytestconfig, "test_calculix: building CalculiX 2.20 with the hmicro UMAT "
+                    f"(about 70-90 s on 2 cores, once; cached in {C.cache_root()}) ...")
         return C.find_ccx()
     except C.CalculixError as exc:
         if REQUIRE:
