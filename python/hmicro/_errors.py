@@ -125,8 +125,9 @@ class SpecError(ValueError):
         self.key = key
         self.problem = problem
         self.allowed = allowed
-        where = (table if table.startswith("[") else f"[{table}]") + " " if table else ""
-        what = f"{key}: " if key else ""
+        where = (table if table.startswith("[") else f"[{table}]") if table else ""
+        what = f" {key}: " if key and table else (f"{key}: " if key else
+                                                     (": " if table else ""))
         tail = f"; {allowed}" if allowed else ""
         super().__init__(f"{self.path}: {where}{what}{problem}{tail}")
 

@@ -218,7 +218,7 @@ def _value(path, table, key, kind, v, text=""):
 
 
 def _near(key, keys) -> str:
-    m = difflib.get_close_matches(key, list(keys), n=1, cutoff=0.6)
+    m = difflib.get_close_matches(key, list(keys), n=1, cutoff=0.5)
     return m[0] if m else ""
 
 
