@@ -86,6 +86,14 @@ def test_stiffness_and_length_slips_warn():
                 pass                              # the kernel's refusal comes after
 
 
+def test_stiffness_ratio_and_percent_strains_warn():
+    """kt in kN/m beside kn in N/m; a strain limit typed in percent."""
+    with pytest.warns(UnitWarning, match=r"kt/kn = 0.0005 .* different units"):
+        HModel(**{**TABLE2, "kt": 500.0})
+    with pytest.warns(UnitWarning, match=r"de_max = 5 looks like a percentage.* de_max = 0.05"):
+        HModel(**TABLE2, de_max=5.0)
+
+
 def test_consistent_units_do_not_warn(no_unit_warning):
     """SI (N/m, m, Pa) and the paper's kN/m, m, kPa give the same dimensionless response and
     no warning; neither do the paper's pressures 100-400 kPa or the 3D preset."""

@@ -11,6 +11,8 @@ Rules (documented in docs/driver.md, "Unit checks"):
 
 * an angle in degrees (PHI_G, ALPHA0, THETA_E) with 0 < value < 1.6 looks like radians
   (pi/2 = 1.571 rad; no sand has a contact friction angle or an opening angle below 1.6 deg);
+* kt/kn below 1/200 or above 200 looks like kn and kt in different units (N/m and kN/m);
+  DE_SUB or DE_MAX above 1 (a strain of 100 %) looks like a percentage;
 * the stiffness number of the contacts against the pressure, kn / (2 rg p) for the H-model and
   kn DENS / p for the microdirectional model, more than a factor 400 away from the paper's
   calibration (2500 for Table 2 at 200 kPa, 477 for Table 1 at 109 kPa) means a pressure, a
@@ -23,12 +25,14 @@ import warnings
 
 from ._errors import UnitWarning
 
-__all__ = ["check_angles", "check_pressure", "UnitWarning"]
+__all__ = ["check_angles", "check_constants", "check_pressure", "UnitWarning"]
 
 #: largest value that looks like radians for an angle given in degrees (pi/2 = 1.571)
 RADIAN_LIMIT = 1.6
 #: factor away from the paper's stiffness number beyond which the units look mixed
 RATIO_FACTOR = 400.0
+#: kt/kn beyond this factor either way looks like kn and kt in different units
+KT_KN_FACTOR = 200.0
 #: stiffness number of the paper's calibrations: Table 2 (H-model) and Table 1 (3D model)
 PAPER_RATIO = {1: 1.0e6/(2*1.0e-3*200.0e3), 2: 2.6e7*2.0/109.0e3}
 
@@ -50,6 +54,26 @@ def check_angles(material, stacklevel: int = 2) -> None:
             _warn(f"{name} = {v:g} looks like radians ({v:g} rad = {math.degrees(v):.1f} deg); "
                   f"{name.upper()} is in degrees, e.g. {name} = {math.degrees(v):.1f}",
                   stacklevel + 1)
+
+
+def check_constants(material, stacklevel: int = 2) -> None:
+    """Warn for kn and kt in visibly different units, and strain limits in percent."""
+    try:
+        kn, kt = float(material.kn), float(material.kt)
+    except (TypeError, ValueError):
+        kn = kt = float("nan")
+    if kn > 0 and kt > 0 and not (1.0/KT_KN_FACTOR <= kt/kn <= KT_KN_FACTOR):
+        _warn(f"kt/kn = {kt/kn:.3g} (kn = {kn:g}, kt = {kt:g}): contact stiffness ratios lie "
+              f"near 0.1 to 1 (Table 2: 0.5); kn and kt look like different units (N/m and "
+              f"kN/m?)", stacklevel + 1)
+    for name in ("de_sub", "de_max"):
+        try:
+            v = float(getattr(material, name))
+        except (TypeError, ValueError, AttributeError):
+            continue
+        if v > 1.0:
+            _warn(f"{name} = {v:g} looks like a percentage: strains are dimensionless "
+                  f"({v:g} % is {name} = {v/100:g})", stacklevel + 1)
 
 
 def stiffness_number(material, p: float) -> float:

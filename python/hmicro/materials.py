@@ -60,6 +60,7 @@ class HModel:
 
     def __post_init__(self):
         _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        _units.check_constants(self, stacklevel=4)
         if isinstance(self.p0, (int, float)) and self.p0 > 0:
             _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
@@ -151,6 +152,7 @@ class MicroDirectional:
 
     def __post_init__(self):
         _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        _units.check_constants(self, stacklevel=4)
         if isinstance(self.p0, (int, float)) and self.p0 > 0:
             _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
