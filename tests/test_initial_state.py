@@ -41,6 +41,7 @@ def test_anisotropic_initial_stress_is_reproduced():
     assert point.stress[2] == pytest.approx(0.5*(point.stress[0] + point.stress[1]), rel=1e-14)
 
 
+@pytest.mark.filterwarnings("ignore::hmicro.UnitWarning")   # p0 = 1 mPa on purpose
 @pytest.mark.parametrize("alpha0, e_paper", [(60.0, 0.654), (42.8, 0.500)])
 def test_void_ratio_eq24(alpha0, e_paper):
     """Eq. 24, e = 4 sin a (1 + cos a)/pi - 1, at vanishing overlaps (p0 -> 0): 0.654 at
