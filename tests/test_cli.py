@@ -199,3 +199,21 @@ def test_matplotlib_is_a_core_dependency():
     from importlib.metadata import requires
     core = [q for q in (requires("hmicro") or []) if "extra ==" not in q]
     assert any(q.replace(" ", "").startswith("matplotlib") for q in core), core
+
+
+def test_biaxial_without_matplotlib_still_writes_the_csv(tmp_path):
+    """Should matplotlib be missing all the same (a broken install), `hmicro biaxial` says
+    so in one line and still writes the CSV and the peak (exit status 0)."""
+    fake = tmp_path / "fake"
+    (fake / "matplotlib").mkdir(parents=True)
+    (fake / "matplotlib" / "__init__.py").write_text(
+        'raise ImportError("No module named matplotlib (test stand-in)")\n')
+    env = {"PYTHONPATH": str(fake) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    r = hmicro_cli("biaxial", "--out", tmp_path / "o", "--steps", "50", "--ndir", "36",
+                   "--axial-strain", "0.02", env=env)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.strip() == ("hmicro: warning: matplotlib is not installed, no figure "
+                                "written (pip install matplotlib)")
+    assert (tmp_path / "o" / "drained_biaxial.csv").is_file()
+    assert not (tmp_path / "o" / "drained_biaxial.png").exists()
+    assert "peak q" in r.stdout
