@@ -16,10 +16,14 @@ def _plt():
     return plt
 
 
-def _save(fig, path):
-    fig.tight_layout()
+def _save(fig, path, sink: list | None = None, rect=(0, 0, 1, 1)):
+    """Lay out, write and close a figure; the closed Figure is kept in ``sink`` (tests
+    inspect the drawn figures: curves on the scale, texts inside, legends clear of labels)."""
+    fig.tight_layout(rect=rect)
     fig.savefig(path, dpi=120)
     _plt().close(fig)
+    if sink is not None:
+        sink.append(fig)
 
 
 def _stress_scale(unit: str) -> tuple[float, str]:
@@ -30,13 +34,14 @@ def _stress_scale(unit: str) -> tuple[float, str]:
     return 1.0, unit
 
 
-def plot_result(res, path, title: str = "", stress_unit: str | None = None) -> None:
+def plot_result(res, path, title: str = "", stress_unit: str | None = None):
     """q and volumetric strain against axial strain, and the stress path.
 
     Strains in %; stresses in kPa when the result's stress unit is Pa, else in that unit
     (``res.units["q"]``; ``stress_unit`` overrides it, e.g. ``"kPa"`` for a material given in
     kN/m, m, kPa). The axis labels follow the result: 2D (biaxial, p = (s1 + s2)/2,
-    q = s1 - s2) or 3D (triaxial, p = (s1 + 2 s3)/3, q = s1 - s3).
+    q = s1 - s2) or 3D (triaxial, p = (s1 + 2 s3)/3, q = s1 - s3). Returns the (closed)
+    matplotlib Figure.
     """
     plt = _plt()
     unit = stress_unit or res.units.get("q", "Pa")
@@ -57,10 +62,12 @@ def plot_result(res, path, title: str = "", stress_unit: str | None = None) -> N
     if title:
         fig.suptitle(title)
     _save(fig, path)
+    return fig
 
 
-def paper_figures(pr, out) -> list[Path]:
-    """The figures of section 3.2 from :func:`hmicro.paper.compute` results."""
+def paper_figures(pr, out, figures: list | None = None) -> list[Path]:
+    """The figures of section 3.2 from :func:`hmicro.paper.compute` results; the (closed)
+    Figure objects are appended to ``figures`` if given."""
     from .paper import FIG15_R, PRESSURES
     from . import stability as stab
     plt = _plt()
@@ -83,7 +90,7 @@ def paper_figures(pr, out) -> list[Path]:
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     files.append(out / "fig08_void_ratio.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Figs 9-10
     c = R["compression"]
@@ -97,7 +104,7 @@ def paper_figures(pr, out) -> list[Path]:
     for x in ax:
         x.grid(alpha=0.3)
     files.append(out / "fig09_10_drained_compression.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Fig. 11 (polar): alpha against the hexagon direction; theta and theta + pi alike
     i0 = c.index_of("axial_strain", 0.0)
@@ -124,7 +131,7 @@ def paper_figures(pr, out) -> list[Path]:
     # below the polar axes, clear of the angle labels
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3)
     files.append(out / "fig11_opening_angle.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Figs 12-13
     e = R["extension"]
@@ -140,7 +147,7 @@ def paper_figures(pr, out) -> list[Path]:
         x.grid(alpha=0.3)
         x.legend(fontsize=8)
     files.append(out / "fig12_13_compression_extension.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Fig. 14
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -167,7 +174,7 @@ def paper_figures(pr, out) -> list[Path]:
     for x in ax:
         x.grid(alpha=0.3)
     files.append(out / "fig14_stress_ratio.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Fig. 15 and the second-order work along its paths
     fig, ax = plt.subplots(1, 2, figsize=(10, 4.4))
@@ -188,10 +195,10 @@ def paper_figures(pr, out) -> list[Path]:
         eig_lo.append(float(np.nanmin(me)))
         eig_hi.append(float(np.nanmax(me)))
     ax[0].plot([], [], "k.", ms=7, label="limit state (peak)")
-    # every curve on the scale (R = -1 rises to several MPa): symmetric log above 100 kPa
+    # every curve on the scale: R = -1 rises to several MPa, and for R < -1 the paths start
+    # below zero (s1 + R s2 = (1 + R) p0): symmetric log beyond +-100 kPa
     ax[0].set_yscale("symlog", linthresh=100.0, linscale=1.0)
-    ax[0].set_ylim(0, None)
-    ax[0].set(xlabel="axial strain (%)", ylabel="s1 + R s2 (kPa, log scale above 100)",
+    ax[0].set(xlabel="axial strain (%)", ylabel="s1 + R s2 (kPa, log beyond +-100)",
               title="Fig. 15: strain paths deps2 = R deps1")
     ax[1].set(xlabel="p = (s1 + s2)/2 (kPa)", ylabel="q = s1 - s2 (kPa)",
               title="stress paths")
@@ -212,12 +219,10 @@ def paper_figures(pr, out) -> list[Path]:
     # one legend for both panels, below them, clear of the curves
     h, lab_ = ax[0].get_legend_handles_labels()
     fig.legend(h, lab_, loc="lower center", ncol=len(h), fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
     files.append(out / "fig15_proportional.png")
-    fig.savefig(files[-1], dpi=120)
-    plt.close(fig)
+    _save(fig, files[-1], figures, rect=(0, 0.07, 1, 1))
     files.append(out / "fig15_second_order_work.png")
-    _save(fig2, files[-1])
+    _save(fig2, files[-1], figures)
 
     if "envelope_R-1.5" in R:
         env = R["envelope_R-1.5"]
@@ -237,13 +242,14 @@ def paper_figures(pr, out) -> list[Path]:
                      "at the limit state of R = -1.5 (radius: d2W, centre -1)", fontsize=9)
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2)
         files.append(out / "fig15_envelope.png")
-        _save(fig, files[-1])
+        _save(fig, files[-1], figures)
     return files
 
 
-def section2_figures(s2, out) -> list[Path]:
+def section2_figures(s2, out, figures: list | None = None) -> list[Path]:
     """The figures of section 2 (microdirectional model, Table 1) from
-    :func:`hmicro.paper.compute_section2` results."""
+    :func:`hmicro.paper.compute_section2` results; the (closed) Figure objects are appended
+    to ``figures`` if given."""
     from .paper import TABLE1_PRESSURES, UNDRAINED_THETA
     plt = _plt()
     out = Path(out)
@@ -265,7 +271,7 @@ def section2_figures(s2, out) -> list[Path]:
     for x in ax:
         x.grid(alpha=0.3)
     files.append(out / "sec2_fig03_04_calibration.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Fig. 5: validation at 200 and 300 kPa
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -280,7 +286,7 @@ def section2_figures(s2, out) -> list[Path]:
         x.legend(fontsize=8)
         x.grid(alpha=0.3)
     files.append(out / "sec2_fig05_validation.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # section 2.2: undrained, large and small cone (and 60 deg > 54.7 deg for reference)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
@@ -296,7 +302,7 @@ def section2_figures(s2, out) -> list[Path]:
         x.legend(fontsize=8)
         x.grid(alpha=0.3)
     files.append(out / "sec2_undrained_theta_e.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
 
     # Eq. 8: cone off, axial contact force and the response beside the cone and the H-model
     off, gn = R["cone_off"], R["cone_off_gn_axial"]
@@ -319,5 +325,5 @@ def section2_figures(s2, out) -> list[Path]:
         x.legend(fontsize=8)
         x.grid(alpha=0.3)
     files.append(out / "sec2_eq8_cone_off.png")
-    _save(fig, files[-1])
+    _save(fig, files[-1], figures)
     return files
