@@ -230,9 +230,9 @@ class Driver:
         material (sigma_33 = mean of 11 and 22), 11, 22, 33, 12, 13, 23 for a 3D one.
     tol : float
         Newton tolerance on the stress-controlled components, relative to the stress scale,
-        in (0, 1) (default 1e-5: 2 Pa at 200 kPa). Stress targets are absolute at every increment, so
-        the residuals do not accumulate; a tighter tolerance usually costs one more kernel
-        call per increment (benchmarks/bench_driver.py).
+        in (0, 1) (default 1e-5: 2 Pa at 200 kPa). Stress targets are absolute at every
+        increment, so the residuals do not accumulate; a tighter tolerance usually costs one
+        more kernel call per increment (benchmarks/bench_driver.py).
     max_iter : int
         Newton iterations per increment before a cutback, 1 to 1000.
     max_cutbacks : int

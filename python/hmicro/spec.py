@@ -30,7 +30,6 @@ import re
 import tomllib
 from pathlib import Path
 
-from . import _kernelapi as K
 from . import _options as _opt
 from . import lab
 from ._errors import KernelError, OptionError, SpecError
