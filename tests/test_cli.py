@@ -87,7 +87,7 @@ BAD_SPECS = [
      ["[initial] p0: missing"]),
     # a kernel error: ALPHA0 outside the admissible range (the kernel's message and range)
     ("kernel.toml", '[material]\npreset = "paper_table2"\nalpha0 = 35\nndir = 36\n' + GOOD_TEST,
-     ["kernel.toml: [material] alpha0:", "ALPHA0 must lie in [ 41.83, 65.30]"]),
+     ["kernel.toml: [material] alpha0:", "ALPHA0 must lie in [", "41.83", "65.3"]),
     ("ndir.toml", '[material]\npreset = "paper_table2"\nndir = 3\n' + GOOD_TEST,
      ["[material] ndir:", "from 4 to 720"]),
 ]

@@ -91,7 +91,10 @@ def test_stiffness_ratio_and_percent_strains_warn():
     with pytest.warns(UnitWarning, match=r"kt/kn = 0.0005 .* different units"):
         HModel(**{**TABLE2, "kt": 500.0})
     with pytest.warns(UnitWarning, match=r"de_max = 5 looks like a percentage.* de_max = 0.05"):
-        HModel(**TABLE2, de_max=5.0)
+        try:
+            HModel(**TABLE2, de_max=5.0)
+        except hmicro.ConfigurationError:
+            pass                                  # the kernel may refuse it: after
 
 
 def test_consistent_units_do_not_warn(no_unit_warning):

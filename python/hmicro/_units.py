@@ -113,7 +113,7 @@ def check_pressure(material, p: float, what: str = "p0", stacklevel: int = 2) ->
             likely = "the pressure is far too small for the contact stiffness"
         else:
             likely = ("the stiffness looks too large for the pressure: kn in N/mm typed as "
-                      "N/m, or the pressure in kPa or MPa beside a stiffness in N/m?")
+                      "N/m, or a pressure in kPa or MPa beside a stiffness in N/m")
     elif r < ref/RATIO_FACTOR:
         if material.model == 1 and float(material.rg) >= 0.05:
             likely = (f"rg = {material.rg:g} looks like millimetres typed as metres "
@@ -122,7 +122,7 @@ def check_pressure(material, p: float, what: str = "p0", stacklevel: int = 2) ->
             likely = ("kn looks like kN/m beside a pressure in Pa "
                       f"(kn = {material.kn:g} kN/m is {float(material.kn)*1e3:g} N/m)")
         else:
-            likely = "the pressure looks too large for the stiffness: units mixed?"
+            likely = "the pressure looks too large for the stiffness (mixed units)"
     else:
         return
     _warn(f"{what} = {p:g}: the stiffness number {form} is more than {RATIO_FACTOR:g} times "
