@@ -80,7 +80,7 @@ def cmd_biaxial(args) -> int:
         raise UsageError(f"--{exc.option.replace('_', '-')} {exc.value}: {exc.problem}; "
                          f"{exc.allowed}") from exc
     except KernelError as exc:
-        raise _material_error(exc, {"p0": "--p0", "alpha0": "--p0"}) from exc
+        raise _material_error(exc, {"p0": "--p0", "rg": "--rg", "ndir": "--ndir"}) from exc
     csv_path = out / "drained_biaxial.csv"
     res.to_csv(csv_path)
     written = [csv_path]
