@@ -170,7 +170,8 @@ def _version() -> str:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="hmicro", description=__doc__,
+    text = __doc__.replace("``", "").replace(":class:`hmicro.UnitWarning`", "hmicro.UnitWarning")
+    parser = _Parser(prog="hmicro", description=text,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"hmicro {_version()}")
     parser.add_argument("--debug", action="store_true",
