@@ -101,3 +101,9 @@ def test_run_length_is_bounded_before_any_allocation(mat):
         lab.cyclic(mat, p0=P0, cycles=10**8)
     with pytest.raises(OptionError, match=r"steps_per_cycle: 10.5 is not a whole number"):
         lab.cyclic(mat, p0=P0, steps_per_cycle=10.5)
+
+
+@pytest.mark.parametrize("p0", [0.0, -200e3, float("inf"), "200e3"])
+def test_lab_p0_is_checked(mat, p0):
+    with pytest.raises(OptionError, match=r"p0: .*; a confining pressure > 0"):
+        lab.drained_biaxial(mat, p0=p0, axial_strain=0.01, steps=10)

@@ -69,9 +69,9 @@ def cmd_biaxial(args) -> int:
         mat = HModel.paper_table2(rg=args.rg, ndir=args.ndir)
     except KernelError as exc:
         raise _material_error(exc, {"rg": "--rg", "ndir": "--ndir"}) from exc
-    if not args.p0 > 0:
-        raise UsageError(f"--p0 {args.p0:g}: the confining pressure must be > 0 (Pa, "
-                         "compression positive), e.g. --p0 200e3")
+    if not (args.p0 > 0 and np.isfinite(args.p0)):
+        raise UsageError(f"--p0 {args.p0:g}: the confining pressure must be finite and > 0 "
+                         "(Pa, compression positive), e.g. --p0 200e3")
     out = _out_dir(args.out)
     try:
         res = lab.drained_biaxial(mat, p0=args.p0, axial_strain=args.axial_strain,

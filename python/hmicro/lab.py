@@ -31,9 +31,8 @@ __all__ = ["isotropic", "drained_biaxial", "undrained_biaxial", "proportional_st
 
 def _p0(material, p0):
     p = material.p0 if p0 is None else p0
-    if not p or p <= 0:
-        raise ValueError("p0 must be a positive confining pressure (compression positive)")
-    return float(p)
+    return _opt.real("p0", p, 0.0, allowed="a confining pressure > 0 (compression positive; "
+                     "the material's p0 when not given)")
 
 
 def _is_3d(material) -> bool:

@@ -412,6 +412,9 @@ def run_spec(path, progress: bool | None = None):
             res = lab.run_steps(mat, spec["steps"], p0=spec["p0"], fabric_at=spec["fabric_at"],
                                 test={"name": spec["description"]}, **opts)
     except OptionError as exc:
+        if exc.option == "p0" and spec["p0"] is None and "p0" not in spec.get("test", ("", {}))[1]:
+            raise SpecError(path, "initial", "p0", "missing (and the material's p0 is 0)",
+                            "give the confining pressure, e.g. p0 = 200e3 (Pa)") from exc
         table = "driver" if exc.option in SCHEMA["driver"] else where
         raise SpecError(path, table, exc.option, exc.problem, exc.allowed) from exc
     except KernelError as exc:
@@ -419,10 +422,7 @@ def run_spec(path, progress: bool | None = None):
     except DriverError as exc:
         raise SpecError(path, where, "", str(exc),
                         "see docs/driver.md (tolerance, cutbacks, smaller increments)") from exc
-    except ValueError as exc:           # lab-test arguments (unload_reload range, p0, ...)
-        if str(exc).startswith("p0"):
-            raise SpecError(path, "initial", "p0", "missing (and the material's p0 is 0)",
-                            "give the confining pressure, e.g. p0 = 200e3 (Pa)") from exc
+    except ValueError as exc:           # lab-test arguments (unload_reload range, ...)
         raise SpecError(path, where, "", str(exc)) from exc
     res.meta["spec"] = str(spec["path"])
     written = []
