@@ -68,8 +68,11 @@ class MaterialPoint:
                                      "compression positive) or stress, or a material with "
                                      f"p0 > 0 ({type(material).__name__}.p0 = {material.p0:g})")
             else:
-                p = float(p0)
-                if not (p > 0 and np.isfinite(p)):
+                try:
+                    p = float(p0)
+                except (TypeError, ValueError):
+                    p = float("nan")
+                if isinstance(p0, (bool, str)) or not (p > 0 and np.isfinite(p)):
                     raise ValueError(f"MaterialPoint: p0 = {p0!r} is not a confining "
                                      "pressure: give a finite p0 > 0 (compression positive, "
                                      "in the material's stress unit)")
