@@ -217,3 +217,14 @@ def test_biaxial_without_matplotlib_still_writes_the_csv(tmp_path):
     assert (tmp_path / "o" / "drained_biaxial.csv").is_file()
     assert not (tmp_path / "o" / "drained_biaxial.png").exists()
     assert "peak q" in r.stdout
+
+
+def test_readme_error_example_is_what_the_cli_prints(tmp_path):
+    """The README's `hmicro run bad.toml` line is the CLI's output for the spec with a typo
+    (the lead's pre-stop hook spec)."""
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    shown = [ln for ln in readme.splitlines() if ln.startswith("hmicro: error: bad.toml:")]
+    assert len(shown) == 1
+    (tmp_path / "bad.toml").write_text('[material]\nmodel = "hmodel"\nkn = 1e6\nalpha_0 = 40\n')
+    r = hmicro_cli("run", "bad.toml", cwd=tmp_path)
+    assert one_line_error(r) == shown[0]
