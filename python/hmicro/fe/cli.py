@@ -11,8 +11,7 @@ def _calculix(args) -> int:
             exe = C.build(source=args.source, output=args.output, jobs=args.jobs,
                           force=args.force, verbose=True)
         except C.CalculixError as exc:
-            msg = " ".join(str(exc).split())
-            print(f"hmicro: error: calculix build: {msg}", file=sys.stderr)
+            print(f"hmicro: error: calculix build: {exc}", file=sys.stderr)   # with its log
             return 1                              # not a usage mistake: the build failed
         print(exe)
         return 0
