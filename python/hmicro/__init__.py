@@ -21,6 +21,7 @@ Mixed control: ``hmicro.Step("ESE", target=(0.10, 200e3, 0), increments=1000)`` 
 from __future__ import annotations
 
 import sys
+from importlib.metadata import PackageNotFoundError, version as _version
 from pathlib import Path
 
 from . import _kernel
@@ -33,10 +34,10 @@ from .results import Result
 from . import lab, stability
 
 try:
-    from importlib.metadata import PackageNotFoundError, version as _version
+    #: The installed package's version; its one source is ``project(version: ...)`` in meson.build.
     __version__ = _version("hmicro")
-except PackageNotFoundError:                     # running from a source tree, not installed
-    __version__ = "unknown"
+except PackageNotFoundError:   # not installed (a source tree on sys.path)
+    __version__ = "0+unknown"
 
 __all__ = [
     "HModel",

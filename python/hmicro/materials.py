@@ -29,7 +29,7 @@ class HModel:
         (below 60 deg). Must make the initial forces admissible, see :meth:`alpha0_range`.
     rg : float
         Grain radius (length). Sets the free contact length 2 rg and the layer thickness
-        2 rg, hence the ratio kn / (p rg) that governs the response (MODEL_NOTES, length scale).
+        2 rg, hence the ratio kn / (p rg) that governs the response (docs/hmodel.md#length-scale).
     ndir : int
         Number of hexagon directions over [0, pi).
     p0 : float
@@ -40,6 +40,8 @@ class HModel:
     de_max : float
         Largest strain increment accepted (larger: cutback); 0: kernel default 0.05.
 
+    Notes
+    -----
     Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa). Angles that look
     like radians (below 1.6) and a stiffness number kn/(2 rg p0) far from the paper's raise a
     :class:`~hmicro.UnitWarning` naming the likely unit (:mod:`hmicro._units`).
@@ -68,7 +70,8 @@ class HModel:
     @classmethod
     def paper_table2(cls, **overrides) -> "HModel":
         """Table 2 of the paper in SI units: kn = 1000 kN/m, kt = 500 kN/m, phi_g = 20 deg,
-        alpha0 = 42.8 deg; rg = 1 mm [choice, MODEL_NOTES: the paper gives no grain size]."""
+        alpha0 = 42.8 deg; rg = 1 mm [choice: the paper gives no grain size,
+        docs/hmodel.md#length-scale]."""
         args = dict(kn=1.0e6, kt=5.0e5, phi_g=20.0, alpha0=42.8, rg=1.0e-3, ndir=90, p0=200e3)
         args.update(overrides)
         return cls(**args)
@@ -81,7 +84,7 @@ class HModel:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod
@@ -176,7 +179,7 @@ class MicroDirectional:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod
