@@ -42,9 +42,7 @@ class HModel:
 
     Notes
     -----
-    Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa). Angles that look
-    like radians (below 1.6) and a stiffness number kn/(2 rg p0) far from the paper's raise a
-    :class:`~hmicro.UnitWarning` naming the likely unit (:mod:`hmicro._units`).
+    Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
     """
 
     kn: float
@@ -61,7 +59,9 @@ class HModel:
     model = MODEL_HMICRO
 
     def __post_init__(self):
-        _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
         _units.check_constants(self, stacklevel=4)
         if isinstance(self.p0, (int, float)) and self.p0 > 0:
             _units.check_pressure(self, self.p0, stacklevel=4)
@@ -154,7 +154,9 @@ class MicroDirectional:
     model = MODEL_MICRODIR
 
     def __post_init__(self):
-        _units.check_angles(self, stacklevel=4)         # before the kernel blames ALPHA0
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
         _units.check_constants(self, stacklevel=4)
         if isinstance(self.p0, (int, float)) and self.p0 > 0:
             _units.check_pressure(self, self.p0, stacklevel=4)
