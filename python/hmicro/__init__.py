@@ -26,7 +26,7 @@ from pathlib import Path
 
 from . import _kernel
 from ._errors import (ConfigurationError, IncrementError, InitialStateError, KernelError,
-                      StateError)
+                      OptionError, SpecError, StateError, UnitWarning)
 from .materials import HModel, MicroDirectional
 from .point import MaterialPoint
 from .driver import Driver, DriverError, Step, run
@@ -55,6 +55,9 @@ __all__ = [
     "InitialStateError",
     "IncrementError",
     "StateError",
+    "OptionError",
+    "SpecError",
+    "UnitWarning",
     "library_path",
     "include_path",
     "abaqus_source_path",

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernelapi as K
+from . import _units
 
 __all__ = ["HModel", "MicroDirectional", "MODEL_HMICRO", "MODEL_MICRODIR"]
 
@@ -58,6 +59,12 @@ class HModel:
     model = MODEL_HMICRO
 
     def __post_init__(self):
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
+        _units.check_constants(self, stacklevel=4)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod
@@ -147,6 +154,12 @@ class MicroDirectional:
     model = MODEL_MICRODIR
 
     def __post_init__(self):
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
+        _units.check_constants(self, stacklevel=4)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod
