@@ -139,7 +139,7 @@ contains
           res = max(res, abs(rhs(k)))
         end do
         if (res <= tol) exit
-        if (it == maxit) then
+        if (it >= maxit) then   ! (maxit <= 0 too: one evaluation, never "converged" unless it is)
           status = DRV_NO_CONVERGENCE
           info(1:2) = [res, tol]
           return

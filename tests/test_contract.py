@@ -18,6 +18,8 @@ import hmicro
 from hmicro import _kernel
 from umat_ctypes import call_umat
 
+pytestmark = pytest.mark.filterwarnings("ignore::hmicro.UnitWarning")  # hostile values on purpose
+
 T2 = hmicro.HModel.paper_table2
 T1 = hmicro.MicroDirectional.paper_table1
 

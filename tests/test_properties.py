@@ -30,6 +30,8 @@ from hypothesis import strategies as st  # noqa: E402
 import hmicro  # noqa: E402
 from hmicro import _kernel  # noqa: E402
 
+pytestmark = pytest.mark.filterwarnings("ignore::hmicro.UnitWarning")  # hostile values on purpose
+
 settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("dev", deadline=None,
@@ -135,10 +137,11 @@ def forces_admissible(props, statev, model):
         assert status == 0
         g = np.array(g).T
         n = np.array(n).T
+        g = g/max(np.abs(g).max(), 1e-300)      # scaled: no overflow in the norms below
         gnp = np.einsum("ij,ij->i", g, n)
         gt = np.linalg.norm(g - gnp[:, None]*n, axis=1)
-        assert np.all(gnp >= -1e-12*np.abs(gnp).max(initial=1.0))
-        assert np.all(gt <= mu*np.maximum(gnp, 0)*(1 + 1e-9) + 1e-12*np.abs(gnp).max(initial=1.0))
+        assert np.all(gnp >= -1e-12)
+        assert np.all(gt <= mu*np.maximum(gnp, 0)*(1 + 1e-9) + 1e-12)
 
 
 def drive(props, ntens, incs, stress0=None):
