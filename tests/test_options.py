@@ -42,13 +42,19 @@ def test_recorded_increments_meet_their_stress_targets(mat):
 
 
 def test_an_unconverged_increment_is_never_recorded(mat):
-    """The guard on the records: forcing max_iter = 0 past the option check (the kernel's
-    point driver then returns unconverged increments) raises DriverError instead of
-    recording them."""
+    """Forcing max_iter = 0 past the option check: the kernel's point driver then makes one
+    evaluation per increment and reports it unconverged unless its stress residual is already
+    within tol (it used to record such increments as converged: the lateral stress drifted to
+    227 kPa against 200). Either the run fails with DriverError, or every recorded increment
+    holds its stress target to the driver's tolerance."""
     d = Driver(mat, p0=P0)
     d.max_iter = 0                          # bypass the check on purpose
-    with pytest.raises(hmicro.DriverError, match="not converged: stress residual"):
-        d.run([Step("ESE", (0.10, P0, 0.0), 1000)])
+    try:
+        r = d.run([Step("ESE", (0.10, P0, 0.0), 1000)])
+    except hmicro.DriverError:
+        return
+    lateral = np.asarray(r.sigma2 if hasattr(r, "sigma2") else r.stress[:, 1])
+    assert np.max(np.abs(np.abs(lateral) - P0)) <= 1e-4*P0
 
 
 @pytest.mark.parametrize("opt,value,match", [
