@@ -22,7 +22,6 @@ import subprocess
 import sys
 import time
 
-import numpy as np
 
 CHILD = r'''
 import json, sys

@@ -146,7 +146,7 @@ def test_tangent_on_the_side_limit(de_sub, step, deps):
     for h = 1e-7, 1e-8, 1e-9 after 16 calls), so h = 1e-7 (truncation, of order h^2, is far
     below: 8e-10 - 1.5e-8 measured)."""
     mat = material(de_sub=de_sub, de_max=1e-2 if de_sub else 0.0)   # DE_SUB >= DE_MAX/10000
-    for point in drained_extension(mat, 1e-4, step + 1):
+    for point in drained_extension(mat, 1e-4, step + 1):  # noqa: B007 (the last point is used below)
         pass
     deps = np.array(deps, dtype=float)
     _, dd, _ = point.trial(deps)
@@ -268,7 +268,7 @@ def test_initial_state_needing_a_tensile_side_force_is_refused():
 def test_fabric_reports_side_limited_hexagons_as_sliding():
     """MaterialPoint.fabric()["regime"] is +1 (sliding) on the side-force limit, as the solves
     count them in FRAC_SLIDE."""
-    for point in drained_extension(material(), 1e-4, 25):
+    for point in drained_extension(material(), 1e-4, 25):  # noqa: B007 (the last point is used below)
         pass
     side = on_side_limit(point)
     assert side.sum() >= 5
