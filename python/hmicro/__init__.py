@@ -31,6 +31,9 @@ from .point import MaterialPoint
 from .driver import Driver, DriverError, Step, run
 from .results import Result
 from . import lab, stability
+from .labdata import LabDataError, LabTest, read_lab_test
+from .calibration import Fit, FitError, fit
+from .sweep import SweepTable, sweep
 
 __version__ = "0.1.0"
 
@@ -45,6 +48,14 @@ __all__ = [
     "Result",
     "lab",
     "stability",
+    "LabTest",
+    "LabDataError",
+    "read_lab_test",
+    "fit",
+    "Fit",
+    "FitError",
+    "sweep",
+    "SweepTable",
     "KernelError",
     "ConfigurationError",
     "InitialStateError",

@@ -3,6 +3,8 @@
   hmicro biaxial [--out DIR]     the paper's drained biaxial test (Table 2), CSV + PNG
   hmicro run SPEC.toml           run a test specification (see hmicro.spec)
   hmicro paper --out DIR         the paper's sections 2 and 3.2: figures (PNG), tables (markdown)
+  hmicro fit SPEC.toml --out DIR fit a material to lab-data files (hmicro.cli_fit)
+  hmicro sweep SPEC.toml         a lab test over a parameter grid, one summary table
 """
 from __future__ import annotations
 
@@ -118,6 +120,8 @@ def main(argv=None) -> int:
     p.set_defaults(func=cmd_paper)
     from .fe.cli import add_fe_commands      # calculix build, layout
     add_fe_commands(sub)
+    from .cli_fit import add_commands as add_fit_commands   # fit, sweep
+    add_fit_commands(sub)
     args = parser.parse_args(argv)
     return args.func(args)
 

@@ -31,6 +31,39 @@ from . import _kernelapi as K
 
 __all__ = ["Result", "QUANTITIES"]
 
+
+def _comment_value(v) -> str:
+    """A value for a ``# key = value`` comment line: no comma, no line break."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v).replace("\n", " ").replace(", ", "; ").replace(",", ";")
+
+
+def _meta_enc(o) -> str:
+    if isinstance(o, dict):
+        return "{" + "; ".join(f"{_meta_enc(str(k))}: {_meta_enc(v)}" for k, v in o.items()) + "}"
+    if isinstance(o, (list, tuple)):
+        return "[" + "; ".join(_meta_enc(x) for x in o) + "]"
+    if isinstance(o, str):
+        # inside strings, escape the two separators so that the decoding is exact
+        return json.dumps(o).replace(",", "\\u002c").replace(";", "\\u003b")
+    if isinstance(o, (np.generic,)):
+        o = o.item()
+    return json.dumps(o)
+
+
+def _meta_line(meta: dict) -> str:
+    """JSON of ``meta`` with ``;`` for its separators and commas inside strings escaped
+    (``\\u002c``): a CSV comment line without a comma. :func:`_read_meta_line` inverts it."""
+    return _meta_enc(meta)
+
+
+def _read_meta_line(text: str) -> dict:
+    return json.loads(text.strip().replace(";", ","))
+
+
 #: name -> (unit kind, description). Unit kind 'stress' takes the material's stress unit.
 QUANTITIES = {
     "axial_strain": ("-", "eps_1 = -STRAN_11, compression positive"),
@@ -251,8 +284,17 @@ class Result:
         return [k for k, v in self.data.items() if v.ndim == 1]
 
     def to_csv(self, path) -> None:
-        """CSV with a commented header (conventions, units), one column per scalar quantity
-        and the raw Voigt stress and strain as stress_11 ... strain_12."""
+        """CSV: the header row first, then ``# key = value`` comment lines, then the data.
+
+        Columns: one per scalar quantity and the raw Voigt stress and strain as stress_11 ...
+        strain_12, each named ``name [unit]``. The header row comes first and no comment line
+        holds a comma, so that ``numpy.genfromtxt(path, delimiter=",", names=True,
+        comments="#")``, ``pandas.read_csv(path, comment="#")`` and
+        :func:`hmicro.read_lab_test` read the file as written (the lab-data layout of
+        docs/calibration.md). The comment lines give the test (``test``, ``p0`` with its unit
+        and the test's own arguments), the convention and the whole metadata (``meta``: JSON
+        whose separators are written as ``;``, see :func:`_meta_line`).
+        """
         cols, names = [], []
         for k in self.scalar_names():
             cols.append(self.data[k])
@@ -262,12 +304,23 @@ class Result:
                 cols.append(self.data[raw][:, j])
                 names.append(f"{raw}_{c} [{self.units[raw]}]")
         meta = {k: v for k, v in self.meta.items()}
+        su = self.meta.get("stress_unit", "Pa")
         with open(path, "w", newline="") as fh:
-            fh.write("# hmicro material-point driver results\n")
-            fh.write(f"# convention: {self.convention}\n")
-            fh.write(f"# meta: {json.dumps(meta)}\n")
             w = csv.writer(fh)
             w.writerow(names)
+            fh.write("# hmicro material-point driver results (Result.to_csv)\n")
+            test = dict(meta.get("test") or {})
+            if "name" in test:
+                fh.write(f"# test = {_comment_value(test.pop('name'))}\n")
+            if "p0" in test:
+                fh.write(f"# p0 = {float(test.pop('p0'))!r} {su}\n")
+            for k, v in test.items():
+                if v is not None:
+                    fh.write(f"# {k} = {_comment_value(v)}\n")
+            fh.write(f"# convention = {_comment_value(self.convention)}\n")
+            fh.write(f"# stress_unit = {su}\n")
+            fh.write(f"# ntens = {self.ntens}\n")
+            fh.write(f"# meta = {_meta_line(meta)}\n")
             for row in zip(*cols):
                 w.writerow([repr(float(x)) for x in row])
 
@@ -278,7 +331,9 @@ class Result:
         lines = []
         with open(path) as fh:
             for line in fh:
-                if line.startswith("# meta: "):
+                if line.startswith("# meta = "):
+                    meta = _read_meta_line(line[len("# meta = "):])
+                elif line.startswith("# meta: "):          # files written before 0.2
                     meta = json.loads(line[len("# meta: "):])
                 elif not line.startswith("#"):
                     lines.append(line)
