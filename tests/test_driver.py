@@ -190,6 +190,8 @@ def test_example_spec_runs(tmp_path):
     from hmicro.spec import load_spec
     ex = Path(__file__).resolve().parents[1] / "examples"
     for f in sorted(ex.glob("*.toml")):
+        if f.stem.startswith(("fit_", "sweep_")):
+            continue            # `hmicro fit` / `hmicro sweep` specs: tests/test_calibration.py
         load_spec(f)
 
 

@@ -69,7 +69,7 @@ _KINDS_3D = {"drained_triaxial", "undrained_triaxial", "oedometer", "isotropic"}
 _PENALTY = 10.0
 #: Thresholds of the identifiability diagnostics.
 CORRELATION_LIMIT = 0.95
-FLAT_LIMIT = 1e-3
+FLAT_LIMIT = 1e-2
 
 
 class FitError(ValueError):
@@ -274,11 +274,46 @@ class _Evaluator:
         self.status.show(self.runs, 0.5*float(r @ r))
         return r
 
+    def steps(self, x) -> np.ndarray:
+        """Finite-difference steps: diff_step in log10 units for the log-scaled parameters
+        (a relative change of 0.23 % for 1e-3), diff_step * max(1, |x|) for the others."""
+        return np.array([self.h if lg else self.h*max(1.0, abs(v))
+                         for v, lg in zip(x, self.p.log)])
+
+    def jac_central(self, x) -> np.ndarray:
+        """Central differences (second order; for the statistics at the optimum), one-sided
+        where a bound or a failed run is in the way."""
+        x = np.asarray(x, dtype=float)
+        r0 = self.fun(x)
+        h = self.steps(x)
+        xs = []
+        for j in range(len(x)):
+            for s in (1.0, -1.0):
+                xj = x.copy()
+                xj[j] = min(max(x[j] + s*h[j], self.p.lo[j]), self.p.hi[j])
+                xs.append(xj)
+        outs = self._outs(xs)
+        J = np.empty((len(r0), len(x)))
+        for j in range(len(x)):
+            rp, fp = self.p.residuals(outs[2*j])
+            rm, fm = self.p.residuals(outs[2*j + 1])
+            xp, xm = xs[2*j][j], xs[2*j + 1][j]
+            if not fp and not fm and xp > xm:
+                J[:, j] = (rp - rm)/(xp - xm)
+            elif not fp and xp > x[j]:
+                J[:, j] = (rp - r0)/(xp - x[j])
+            elif not fm and xm < x[j]:
+                J[:, j] = (r0 - rm)/(x[j] - xm)
+            else:
+                J[:, j] = 0.0
+        self.status.show(self.runs, 0.5*float(r0 @ r0))
+        return J
+
     def jac(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         r0 = self.fun(x)
         n = len(x)
-        steps = np.array([self.h*max(1.0, abs(v)) for v in x])
+        steps = self.steps(x)
         sgn = np.where(x + steps > self.p.hi, -1.0, 1.0)
         xs = []
         for j in range(n):
@@ -498,7 +533,7 @@ def fit(material, tests: Sequence[LabTest], free: dict, weights: dict | None = N
                                + "; ".join(s.get("error", "") for s in starts))
         xbest = np.asarray(best[0])
         r = ev.fun(xbest)
-        J = ev.jac(xbest)
+        J = ev.jac_central(xbest)
         status.show(ev.runs, 0.5*float(r @ r), force=True)
     finally:
         status.close()
@@ -600,12 +635,17 @@ class Fit:
             Sn, Vn = np.linalg.svd(Jn, full_matrices=False)[1:]
             for k in range(len(Sn)):
                 if Sn[k] < FLAT_LIMIT*Sn[0]:
-                    v = Vn[k]
-                    who = [names[j] for j in np.argsort(-np.abs(v)) if abs(v[j]) > 0.3]
+                    v = Vn[k]/np.where(cn > 0, cn, 1.0)      # the direction in fitted units
+                    v = v/np.max(np.abs(v))
+                    if v[np.argmax(np.abs(v))] < 0:
+                        v = -v
+                    who = [names[j] for j in range(p) if abs(v[j]) > 0.3]
+                    along = " ".join(f"{v[j]:+.2f} {names[j]}" for j in range(p)
+                                     if abs(v[j]) > 0.3)
                     diag.append(f"nearly flat direction (singular value {Sn[k]/Sn[0]:.2g} of "
-                                f"the largest, column-normalised Jacobian) along "
-                                f"{' and '.join(who)}: the data determine a combination of "
-                                f"them, not each")
+                                f"the largest, column-normalised Jacobian) along {along} "
+                                f"(fitted coordinates): the data determine a combination of "
+                                f"{', '.join(who)}, not each")
                     und.extend(w for w in who if w not in und)
         for i in range(p):
             for j in range(i + 1, p):

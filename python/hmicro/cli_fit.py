@@ -227,7 +227,11 @@ def cmd_fit(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
         (out / "material.toml").write_text(res.to_toml())
         (out / "report.md").write_text(res.report())
-        res.plot(out / "fit.png")
+        try:
+            res.plot(out / "fit.png")
+            figure = "fit.png"
+        except ImportError:
+            figure = "no figure (matplotlib is not installed: pip install 'hmicro[plot]')"
         for t, r in zip(res.tests, res.results):
             r.to_csv(out / f"{t.label}.csv")
     except (SpecError, FitError, LabDataError, KernelError, DriverError, OSError) as err:
@@ -235,7 +239,7 @@ def cmd_fit(args) -> int:
             raise
         return _fail(err)
     print(res.report())
-    print(f"wrote {out / 'material.toml'}, report.md, fit.png and a CSV per test in {out}")
+    print(f"wrote {out / 'material.toml'}, report.md, {figure} and a CSV per test in {out}")
     return 0
 
 
