@@ -212,6 +212,11 @@ def test_cli_fit_writes_material_report_figure_and_csv(tmp_path, capsys):
         row = next(line for line in rep.splitlines() if line.startswith(f"| {name} |"))
         se = float(row.split("|")[4])
         assert abs(mat[name] - v) <= 3*se, (name, mat[name], se)
+    # docs/calibration.md shows this fit's parameter table: it is the report's (4 digits)
+    doc = (ROOT / "docs" / "calibration.md").read_text().split("## Worked example")[1]
+    for name in true:
+        row = next(line for line in doc.splitlines() if line.startswith(f"| {name} |"))
+        assert float(row.split("|")[3]) == pytest.approx(mat[name], rel=1e-4), name
     spec = tmp_path / "run.toml"
     spec.write_text((out / "material.toml").read_text() + '[initial]\np0 = 100e3\n[test]\n'
                     'name = "drained_biaxial"\naxial_strain = 0.06\nsteps = 60\n')
