@@ -242,3 +242,42 @@ def test_cli_fit_user_mistakes_are_one_line(tmp_path, capsys):
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "db999.csv" in err and "cannot read" in err
+
+
+@pytest.mark.parametrize("kind, model, kw", [
+    ("drained_biaxial", "h", dict(axial_strain=0.03, extension=True)),
+    ("undrained_biaxial", "h", dict(axial_strain=0.02)),
+    ("proportional_strain", "h", dict(axial_strain=0.02, R=-0.8)),
+    ("oedometer", "h", dict(axial_strain=0.005)),
+    ("isotropic", "h", dict(p1=400e3)),
+    ("drained_triaxial", "m", dict(axial_strain=0.03)),
+    ("undrained_triaxial", "m", dict(axial_strain=0.01)),
+])
+def test_every_test_kind_is_simulated_at_the_data_points(kind, model, kw):
+    """A lab result read as a LabTest is simulated again exactly (same lab function, one
+    increment per data interval); with uneven data (points dropped) the simulation is
+    interpolated at the data's own values of the loading variable, within 1 % of the
+    stress scale."""
+    from hmicro.calibration import simulate_test
+    mat = (hmicro.HModel(**START) if model == "h"
+           else hmicro.MicroDirectional.paper_table1(ndir=13))
+    r = getattr(hmicro.lab, kind)(mat, p0=200e3, steps=40, **kw)
+    lt = LabTest.from_result(r)
+    s = simulate_test(mat, lt, tol=1e-5)
+    ctl = lt.control
+    for q in ("q", "p", "sigma1"):
+        if kind == "isotropic" and q != "p":
+            continue
+        np.testing.assert_array_equal(s[q], r[q]) if ctl == "axial_strain" else \
+            np.testing.assert_allclose(s[q], r[q], rtol=1e-6)
+    keep = np.r_[0, 1, 2, 5, 9, 14, 20, 27, 33, 40]
+    uneven = LabTest(lt.test, lt.p0, {k: v[keep] for k, v in lt.data.items()}, lt.conditions)
+    s2 = simulate_test(mat, uneven)
+    np.testing.assert_allclose(s2[ctl], uneven[ctl], rtol=1e-9, atol=1e-12)
+    for q in ("q", "sigma1"):
+        np.testing.assert_allclose(s2[q], uneven[q], atol=0.01*np.max(np.abs(r["sigma1"])))
+    if kind.startswith("undrained"):
+        from hmicro.calibration import _model_series, _make_spec
+        spec = _make_spec(lt, {}, ["pore_pressure"], None, {}, mat)
+        lat = "sigma3" if kind.endswith("triaxial") else "sigma2"
+        np.testing.assert_array_equal(_model_series(r, "pore_pressure", spec), 200e3 - r[lat])
