@@ -95,40 +95,45 @@ def bench_sweep(repeats, npoints, dask_client):
         return hmicro.sweep(mat, "drained_biaxial", params=params, executor=ex,
                             progress=False, **kw)
 
-    def timed(ex, cpu_of):
-        """(wall, cpu, table): minimum wall time over the repeats, with the CPU seconds of
-        this process and the workers in that repeat."""
-        out = []
-        for _ in range(repeats):
-            c0 = cpu_of()
-            t = time.perf_counter()
-            tab = run(ex)
-            out.append((time.perf_counter() - t, cpu_of() - c0, tab))
-        return min(out, key=lambda x: x[0])
+    def once(ex, cpu_of):
+        c0 = cpu_of()
+        t = time.perf_counter()
+        tab = run(ex)
+        return time.perf_counter() - t, cpu_of() - c0, tab
 
-    rows = [("serial",) + timed(serial, time.process_time)]
     with ProcessExecutor(2) as pe:
         pe.map(abs, [1, 2])                               # start the workers
         pids = list(pe.pool._processes)
 
         def cpu_procs():
             return time.process_time() + sum(_proc_cpu(p) for p in pids)
-        rows.append(("2 processes",) + timed(pe, cpu_procs))
-    if dask_client is not None:
+
         def cpu_dask():
             return time.process_time() + sum(dask_client.run(time.process_time).values())
-        rows.append(("Dask, 2 workers",) + timed(dask_client, cpu_dask))
+
+        execs = [("serial", serial, time.process_time), ("2 processes", pe, cpu_procs)]
+        if dask_client is not None:
+            execs.append(("Dask, 2 workers", dask_client, cpu_dask))
+        # the executors take turns in every repeat, so that they see the same machine load
+        seen = {name: [] for name, _, _ in execs}
+        for _ in range(repeats):
+            for name, ex, cpu in execs:
+                seen[name].append(once(ex, cpu))
+    rows = [(name,) + min(seen[name], key=lambda x: x[0]) for name, _, _ in execs]
     t1, c1, ref = rows[0][1:]
+    print(f"(wall times: minimum over {repeats} repeats; CPU times: of that repeat)")
+    print()
     print("| executor | wall time (s) | parallel efficiency T1/(2 T2) | CPU time (s) | "
-          "CPU overhead per run (ms) | run time (ms) | bit-identical to serial |")
-    print("|---|---|---|---|---|---|---|")
+          "CPU overhead per run (ms) | wall time per run, serial (ms) | CPU time per run, "
+          "serial (ms) | bit-identical to serial |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, t, c, tab in rows:
         eff = t1/(2*t) if name != "serial" else 1.0
         ovh = (c - c1)/n*1e3 if name != "serial" else 0.0
         same = all((np.array_equal(tab[k], ref[k], equal_nan=True) if k != "error"
                     else tab[k] == ref[k]) for k in ref.names)
         print(f"| {name} | {t:.3f} | {100*eff:.0f} % | {c:.3f} | {ovh:.3f} | "
-              f"{t1/n*1e3:.3f} | {'yes' if same else 'NO'} |")
+              f"{t1/n*1e3:.3f} | {c1/n*1e3:.3f} | {'yes' if same else 'NO'} |")
     errs = sum(1 for e in ref["error"] if e)
     print()
     print(f"{errs} of {n} points refused by the kernel; target: efficiency >= 80 % with 2 "

@@ -140,15 +140,21 @@ class FuturesExecutor(Executor):
 class ProcessExecutor(FuturesExecutor):
     """Local processes (``ProcessPoolExecutor``), ``workers`` of them (default: the CPUs).
 
-    The workers start from a fork server that has imported hmicro once (fast, and safe in a
-    process with threads, such as one holding a Dask client)."""
+    The workers are forked from this process when it runs a single thread (fast, and a
+    script needs no ``if __name__ == "__main__":`` guard); otherwise (a process holding a
+    Dask client, say) they start from a fork server that has imported hmicro once, which is
+    safe with threads (a script then needs the guard, as for any spawned process)."""
 
     def __init__(self, workers: int | None = None):
+        import threading
         n = int(workers or os.cpu_count() or 1)
-        try:
+        methods = multiprocessing.get_all_start_methods()
+        if "fork" in methods and threading.active_count() == 1:
+            ctx = multiprocessing.get_context("fork")
+        elif "forkserver" in methods:
             ctx = multiprocessing.get_context("forkserver")
             ctx.set_forkserver_preload(["hmicro"])
-        except ValueError:                       # no fork server on this platform
+        else:
             ctx = multiprocessing.get_context("spawn")
         super().__init__(cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx), n, own=True)
         self.name = f"local processes ({n} workers)"
