@@ -238,6 +238,14 @@ def test_cli_fit_user_mistakes_are_one_line(tmp_path, capsys):
     assert len(err.splitlines()) == 1
     assert str(spec) in err and "[fit]" in err and "'multistrat' (did you mean 'multistart'?)" \
         in err
+    spec.write_text(base.replace("kn = 1.0e6 ", 'kn = "1e6" '))
+    assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "[material] kn: must be a number, got '1e6'" in err
+    spec.write_text(base.replace("kn = [1e5, 1e8]", "kn = [2e6, 1e8]"))
+    assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"hmicro: error: {spec}: [fit]: free['kn']") and "excludes" in err
     spec.write_text(base.replace("db400.csv", "db999.csv"))
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()

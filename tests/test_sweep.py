@@ -109,6 +109,9 @@ def test_bad_sweep_arguments(mat):
         hmicro.sweep(mat, "biaxial", params=GRID)
     with pytest.raises(ValueError, match="'phi' is not a parameter of HModel"):
         hmicro.sweep(mat, "drained_biaxial", params={"phi": [1.0]})
+    with pytest.raises(ValueError, match="unknown argument 'axial_strian' .did you mean "
+                                         "'axial_strain'"):
+        hmicro.sweep(mat, "drained_biaxial", params=GRID, axial_strian=0.1)
     with pytest.raises(TypeError, match="executor must be"):
         get_executor(object())
 

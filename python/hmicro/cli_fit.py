@@ -96,8 +96,14 @@ def _material(path: Path, tab) -> object:
     cls, known = _MODELS[model]
     preset = tab.pop("preset", None)
     import dataclasses
-    fields = [f.name for f in dataclasses.fields(cls) if f.init]
+    fields = {f.name: f.type for f in dataclasses.fields(cls) if f.init}
     _unknown(path, "material", tab, fields)
+    for k, v in tab.items():
+        want_int = fields[k] in (int, "int")
+        ok = (isinstance(v, int) if want_int else isinstance(v, (int, float)))
+        if isinstance(v, bool) or not ok:
+            kind = "an integer" if want_int else "a number"
+            raise SpecError(f"{path}: [material] {k}: must be {kind}, got {v!r}")
     try:
         if preset is None:
             return cls(**tab)
@@ -200,6 +206,11 @@ def load_sweep_spec(path) -> dict:
     for k, v in sw.items():
         if not isinstance(v, list) or not v:
             raise SpecError(f"{path}: [sweep] {k}: a list of values, got {v!r}")
+    from .sweep import _check_arguments
+    try:
+        _check_arguments(name, t)
+    except ValueError as err:
+        raise SpecError(f"{path}: [test] {err}") from None
     t.update(_driver(path, doc))
     return {"path": path, "description": doc.get("description", path.stem), "material": mat,
             "test": name, "kwargs": t, "params": sw or None, "points": points, "batch": batch}
@@ -214,6 +225,8 @@ def _executor(args):
 
 
 def _fail(err) -> int:
+    if isinstance(err, OSError) and not isinstance(err, LabDataError) and err.filename:
+        err = f"{err.filename}: {err.strerror or err}"
     print(f"hmicro: error: {err}", file=sys.stderr)
     return 2
 
@@ -237,6 +250,8 @@ def cmd_fit(args) -> int:
     except (SpecError, FitError, LabDataError, KernelError, DriverError, OSError) as err:
         if getattr(args, "debug", False):
             raise
+        if isinstance(err, FitError):
+            return _fail(f"{args.spec}: [fit]: {err}")
         return _fail(err)
     print(res.report())
     print(f"wrote {out / 'material.toml'}, report.md, {figure} and a CSV per test in {out}")

@@ -199,6 +199,23 @@ def _fmt(v) -> str:
     return repr(float(v))
 
 
+def _check_arguments(test: str, kwargs: dict) -> None:
+    """Unknown keyword arguments of the lab function (or the driver) are refused before any
+    run, naming the nearest valid one."""
+    import difflib
+    import inspect
+    from .driver import Driver
+    known = set(inspect.signature(getattr(lab, test)).parameters) - {"material", "options"}
+    known |= set(inspect.signature(Driver.__init__).parameters) - {"self", "material",
+                                                                   "p0", "stress"}
+    for k in kwargs:
+        if k not in known:
+            near = difflib.get_close_matches(k, sorted(known), n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ValueError(f"{test}: unknown argument {k!r}{hint}; arguments: "
+                             f"{', '.join(sorted(known))}")
+
+
 def sweep(material, test: str, params: dict | None = None, points: Sequence[dict] | None = None,
           executor: Any = None, progress: bool | None = None, batch: int | None = None,
           **test_kwargs) -> SweepTable:
@@ -232,6 +249,7 @@ def sweep(material, test: str, params: dict | None = None, points: Sequence[dict
     import time
     if test not in _TESTS:
         raise ValueError(f"unknown test {test!r}; one of {', '.join(_TESTS)}")
+    _check_arguments(test, test_kwargs)
     if (params is None) == (points is None):
         raise ValueError("give either params={name: [values]} (a grid) or points=[{...}]")
     fields = {f.name for f in dataclasses.fields(material) if f.init}
