@@ -289,3 +289,30 @@ def test_every_test_kind_is_simulated_at_the_data_points(kind, model, kw):
         spec = _make_spec(lt, {}, ["pore_pressure"], None, {}, mat)
         lat = "sigma3" if kind.endswith("triaxial") else "sigma2"
         np.testing.assert_array_equal(_model_series(r, "pore_pressure", spec), 200e3 - r[lat])
+
+
+def test_weights_enter_the_cost_as_documented():
+    """weights={"q": 2} for every test and {(label, quantity): w} for one: the cost is
+    1/2 sum (w (model - data)/(s sqrt(n)))^2, recomputed here from fit.results."""
+    tests = noisy_tests(hmicro.HModel(**TRUE), "drained_biaxial", steps=20)
+    lab0 = tests[0].label
+    w = {"q": 2.0, (lab0, "volumetric_strain"): 0.5}
+    f = hmicro.fit(hmicro.HModel(**START), tests, {"phi_g": (10, 40)}, weights=w,
+                   executor="serial")
+    cost = 0.0
+    for t, res in zip(f.tests, f.results):
+        for q in ("q", "volumetric_strain"):
+            wq = 2.0 if q == "q" else (0.5 if t.label == lab0 else 1.0)
+            r = wq*(res[q] - t[q])/(np.max(np.abs(t[q]))*math.sqrt(len(t)))
+            cost += 0.5*float(r @ r)
+    assert f.cost == pytest.approx(cost, rel=1e-9)
+
+
+def test_fit_progress_only_when_asked_or_on_a_terminal(capsys):
+    tests = noisy_tests(hmicro.HModel(**TRUE), "drained_biaxial", steps=10)[:1]
+    hmicro.fit(hmicro.HModel(**START), tests, {"phi_g": (10, 40)}, executor="serial")
+    assert capsys.readouterr().err == ""
+    hmicro.fit(hmicro.HModel(**START), tests, {"phi_g": (10, 40)}, executor="serial",
+               progress=True)
+    err = capsys.readouterr().err
+    assert "forward runs, cost" in err and err.endswith("\n")
