@@ -190,3 +190,15 @@ def test_cli_sweep_on_a_dask_scheduler(tmp_path, dask_client, capsys):
     import numpy as _np
     a = _np.genfromtxt(tmp_path / "a" / "sweep.csv", delimiter=",", names=True, comments="#")
     assert len(a) == 4
+
+
+def test_dilatancy_angle_is_zero_at_constant_volume_and_undefined_without_distortion():
+    """sin psi = -de_v/(2 de_a - de_v): 0 in an undrained (isochoric) triaxial test, NaN on
+    an isotropic path (no distortion); the 3D table has no void ratio (NaN)."""
+    m = hmicro.MicroDirectional.paper_table1(ndir=13)
+    t = hmicro.sweep(m, "undrained_triaxial", points=[{}], executor="serial",
+                     axial_strain=0.01, steps=20)
+    assert abs(t["psi_peak"][0]) < 1e-9 and abs(t["psi_max"][0]) < 1e-9
+    assert math.isnan(t["void_ratio_end"][0])
+    t = hmicro.sweep(m, "isotropic", points=[{}], executor="serial", p1=300e3, steps=10)
+    assert math.isnan(t["psi_peak"][0]) and math.isnan(t["psi_max"][0])

@@ -10,9 +10,12 @@ Columns of the table, soil convention (compression and contraction positive), SI
   with s_a the axial and s_l the lateral stress (sigma2 for a 2D material, sigma3 for a 3D
   one), at the peak and at the end;
 * ``max_contraction`` (-): the largest volumetric strain (contraction positive);
-* ``psi_peak``, ``psi_max`` (deg): dilatancy angle from the principal strain increments,
-  sin psi = -(de_a + de_l) / (de_a - de_l), at the peak (central difference over the records
-  around it) and its largest value along the path;
+* ``psi_peak``, ``psi_max`` (deg): dilatancy angle sin psi = -de_v / (2 de_a - de_v) from
+  the axial and volumetric strain increments (plane strain: -(de_1 + de_2)/(de_1 - de_2);
+  axisymmetric: zero at constant volume), at the peak (central difference over the records
+  around it, the increment leading to it at a reversal) and its largest value along the
+  path; NaN without distortion or where the axial direction is not the major principal one
+  (isotropic paths);
 * ``void_ratio_end`` (-): for a 2D material (NaN for the 3D one, which has no void ratio);
 * ``q_end``, ``p_end`` (Pa);
 * for ``proportional_strain``: ``limit_state`` (1 when the conjugate stress sigma1 + R sigma2
@@ -51,10 +54,19 @@ def _phi(sa, sl):
         return np.degrees(np.arcsin(np.clip(np.abs(sa - sl)/(sa + sl), 0.0, 1.0)))
 
 
-def _psi(dea, del_):
+def _psi(dea, del_, dev):
+    """Dilatancy angle (deg) of strain increments, axial dea, lateral del_ and volumetric
+    dev (compression and contraction positive): sin psi = -dev / (2 dea - dev); NaN without
+    distortion (dea = del_) or where |sin psi| > 1 (the axial direction is then not the
+    major principal one, as on an isotropic path)."""
+    dea = np.asarray(dea, dtype=float)
+    dev = np.asarray(dev, dtype=float)
+    dist = np.abs(dea - np.asarray(del_, dtype=float))
+    den = 2.0*dea - dev
     with np.errstate(invalid="ignore", divide="ignore"):
-        s = -(dea + del_)/(dea - del_)
-    return np.degrees(np.arcsin(np.clip(s, -1.0, 1.0)))
+        s = np.where((dist > 1e-9*np.abs(dev)) & (den != 0), -dev/den, np.nan)
+        s = np.where(np.abs(s) <= 1.0 + 1e-12, np.clip(s, -1.0, 1.0), np.nan)
+    return np.degrees(np.arcsin(s))
 
 
 def summarise(result, test: str, R: float | None = None) -> dict:
@@ -69,15 +81,18 @@ def summarise(result, test: str, R: float | None = None) -> dict:
     ext = bool((result.meta.get("test") or {}).get("extension"))
     i = int(np.argmin(q)) if ext else int(np.argmax(q))
     a, b = max(i - 1, 0), min(i + 1, len(q) - 1)
-    dea, del_ = np.diff(ea), np.diff(el)
-    psi_path = _psi(dea, del_) if len(dea) else np.array([np.nan])
+    if (ea[i] - ea[a])*(ea[b] - ea[i]) <= 0:       # a reversal at the peak: the increment
+        b = i                                       # that leads to it
+    psi_path = (_psi(np.diff(ea), np.diff(el), np.diff(ev)) if len(ea) > 1
+                else np.array([np.nan]))
     out = {
         "q_peak": float(q[i]),
         "axial_strain_peak": float(ea[i]),
         "phi_peak": float(_phi(sa[i], sl[i])),
         "phi_end": float(_phi(sa[-1], sl[-1])),
         "max_contraction": float(np.max(ev)),
-        "psi_peak": float(_psi(ea[b] - ea[a], el[b] - el[a])) if b > a else math.nan,
+        "psi_peak": (float(_psi(ea[b] - ea[a], el[b] - el[a], ev[b] - ev[a])) if b > a
+                     else math.nan),
         "psi_max": float(np.nanmax(psi_path)) if np.any(np.isfinite(psi_path)) else math.nan,
         "void_ratio_end": float(result["void_ratio"][-1]) if "void_ratio" in result
         else math.nan,
