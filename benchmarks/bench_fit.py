@@ -20,6 +20,8 @@ Every figure is the minimum over the repeats (the machine may be shared).
 from __future__ import annotations
 
 import argparse
+import itertools
+import multiprocessing
 import os
 import time
 from pathlib import Path
@@ -39,6 +41,11 @@ def _proc_cpu(pid: int) -> float:
         return (int(f[11]) + int(f[12]))/os.sysconf("SC_CLK_TCK")
     except (OSError, IndexError, ValueError):
         return float("nan")
+
+
+def _half(mat, points, kw):
+    hmicro.sweep(mat, "drained_biaxial", points=points, executor="serial", progress=False,
+                 **kw)
 
 
 def best(fn, repeats):
@@ -114,12 +121,25 @@ def bench_sweep(repeats, npoints, dask_client):
         execs = [("serial", serial, time.process_time), ("2 processes", pe, cpu_procs)]
         if dask_client is not None:
             execs.append(("Dask, 2 workers", dask_client, cpu_dask))
-        # the executors take turns in every repeat, so that they see the same machine load
+        # the executors take turns in every repeat, so that they see the same machine load;
+        # "ideal" is the same sweep as two halves in two plain processes (no executor): what
+        # two workers can do on this machine at this load
         seen = {name: [] for name, _, _ in execs}
+        seen["ideal"] = []
+        pts = [dict(zip(params, v)) for v in itertools.product(*params.values())]
+        ctx = multiprocessing.get_context("forkserver")
         for _ in range(repeats):
             for name, ex, cpu in execs:
                 seen[name].append(once(ex, cpu))
+            procs = [ctx.Process(target=_half, args=(mat, pts[k::2], kw)) for k in (0, 1)]
+            t = time.perf_counter()
+            for pr in procs:
+                pr.start()
+            for pr in procs:
+                pr.join()
+            seen["ideal"].append(time.perf_counter() - t)
     rows = [(name,) + min(seen[name], key=lambda x: x[0]) for name, _, _ in execs]
+    t_ideal = min(seen["ideal"])
     t1, c1, ref = rows[0][1:]
     print(f"(wall times: minimum over {repeats} repeats; CPU times: of that repeat)")
     print()
@@ -134,6 +154,11 @@ def bench_sweep(repeats, npoints, dask_client):
                     else tab[k] == ref[k]) for k in ref.names)
         print(f"| {name} | {t:.3f} | {100*eff:.0f} % | {c:.3f} | {ovh:.3f} | "
               f"{t1/n*1e3:.3f} | {c1/n*1e3:.3f} | {'yes' if same else 'NO'} |")
+    print()
+    print(f"two plain processes, each running half of the sweep serially (no executor): "
+          f"{t_ideal:.3f} s, i.e. this machine gave two workers an efficiency of "
+          f"{100*t1/(2*t_ideal):.0f} % at this load; the executors relative to that: "
+          + ", ".join(f"{name} {100*t_ideal/t:.0f} %" for name, t, _, _ in rows[1:]))
     errs = sum(1 for e in ref["error"] if e)
     print()
     print(f"{errs} of {n} points refused by the kernel; target: efficiency >= 80 % with 2 "
