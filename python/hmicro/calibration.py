@@ -494,6 +494,7 @@ def fit(material, tests: Sequence[LabTest], free: dict, weights: dict | None = N
                        tuple(specs), tuple(data), tuple(factor), tuple(scales))
     x0 = np.array(x0)
     ls_options = dict(ftol=ftol, xtol=xtol, gtol=gtol, max_nfev=max_nfev)
+    import scipy.optimize  # noqa: F401  (imported before forking workers: they inherit it)
     ex, owned = get_executor(executor)
     status = _Status(progress_enabled(progress))
     try:

@@ -142,8 +142,9 @@ class ProcessExecutor(FuturesExecutor):
 
     The workers are forked from this process when it runs a single thread (fast, and a
     script needs no ``if __name__ == "__main__":`` guard); otherwise (a process holding a
-    Dask client, say) they start from a fork server that has imported hmicro once, which is
-    safe with threads (a script then needs the guard, as for any spawned process)."""
+    Dask client, say) they start from a fork server that has imported hmicro and scipy's
+    optimize and stats once, which is safe with threads (a script then needs the guard, as
+    for any spawned process)."""
 
     def __init__(self, workers: int | None = None):
         import threading
@@ -153,7 +154,7 @@ class ProcessExecutor(FuturesExecutor):
             ctx = multiprocessing.get_context("fork")
         elif "forkserver" in methods:
             ctx = multiprocessing.get_context("forkserver")
-            ctx.set_forkserver_preload(["hmicro"])
+            ctx.set_forkserver_preload(["hmicro", "scipy.optimize", "scipy.stats"])
         else:
             ctx = multiprocessing.get_context("spawn")
         super().__init__(cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx), n, own=True)
