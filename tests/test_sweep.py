@@ -202,3 +202,14 @@ def test_dilatancy_angle_is_zero_at_constant_volume_and_undefined_without_distor
     assert math.isnan(t["void_ratio_end"][0])
     t = hmicro.sweep(m, "isotropic", points=[{}], executor="serial", p1=300e3, steps=10)
     assert math.isnan(t["psi_peak"][0]) and math.isnan(t["psi_max"][0])
+
+
+def test_a_users_own_pool_is_used_and_left_open(mat, serial_table):
+    """A concurrent.futures executor given by the caller runs the sweep and stays open."""
+    import concurrent.futures as cf
+    import multiprocessing
+    # a fork server: this process may hold the Dask client's threads
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("forkserver")) as pool:
+        t = hmicro.sweep(mat, "drained_biaxial", params=GRID, executor=pool, **KW)
+        assert pool.submit(abs, -3).result() == 3
+    _same_table(serial_table, t)

@@ -115,7 +115,7 @@ def _bool(text: str, where: str) -> bool:
     raise LabDataError(f"{where}: expected true or false, got {text!r}")
 
 
-@dataclass
+@dataclass(repr=False)
 class LabTest:
     """One laboratory test: its kind, its conditions and the measured series in SI units.
 
@@ -176,6 +176,12 @@ class LabTest:
             (getattr(self, "label", "") or "lab test")
 
     # ---------------------------------------------------------------- access --
+    def __repr__(self) -> str:
+        cond = "".join(f", {k}={v!r}" for k, v in self.conditions.items()
+                       if k in ("extension", "R"))
+        return (f"LabTest({self.label!r}: {self.test}, p0={self.p0:g} Pa{cond}, {len(self)} "
+                f"points of {', '.join(self.data)})")
+
     @property
     def names(self) -> list[str]:
         return list(self.data)
