@@ -70,8 +70,9 @@ def bench_fit(repeats, dask_client):
     ref = {}
     for ms in (0, 4):
         for name, ex in execs:
-            t, f = best(lambda: hmicro.fit(spec["material"], spec["tests"], spec["free"],
-                                           executor=ex, multistart=ms, progress=False),
+            t, f = best(lambda ex=ex, ms=ms: hmicro.fit(spec["material"], spec["tests"],
+                                                        spec["free"], executor=ex,
+                                                        multistart=ms, progress=False),
                         repeats)
             key = ms
             same = ""

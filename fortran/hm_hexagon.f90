@@ -17,6 +17,25 @@
 !> corrected as in Appendix A6):
 !>     T_trial = T_old + kt d1 (alpha - alpha_old);  T1 = T_trial if |T_trial| <= tan(phi_g) N1,
 !>     else T1 = xi tan(phi_g) N1 with xi = sign(T_trial).
+!> No tension: the side-force limit [choice; the paper is silent]. Along t, grain 2 is held by
+!> contact 1 and by the external force F2 = N1 sin(alpha) - T1 cos(alpha) of the surrounding
+!> material, which pushes it inward; contacts with the surroundings are compression-only, so
+!> F2 >= 0: the hexagon cannot hold a tensile side force. For alpha < 90 deg this bounds T1 by
+!> N1 tan(alpha), which is tighter than Coulomb exactly where alpha < phi_g. So contact 1 also
+!> slides when the trial would make F2 < 0 while tan(alpha) < tan(phi_g):
+!>     T1 = N1 tan(alpha)  (F2 = 0, s2 = 0: the side grains lose their lateral confinement)
+!>     if T_trial cos(alpha) > N1 sin(alpha) and sin(alpha) < tan(phi_g) |cos(alpha)|,
+!> i.e. T1 <= N1 min(tan(phi_g), tan(alpha)) and T1 >= -tan(phi_g) N1 for alpha < 90 deg (for
+!> alpha > 90 deg the same F2 >= 0 bounds T1 from below by N1 tan(alpha) < 0, where that is
+!> above -tan(phi_g) N1). T1 stays continuous across every limit (no force jump), and with
+!> N2 >= 0 (s1 >= 0) every hexagon's stress is positive semi-definite, so the Love average
+!> (Eq. 21) is never tensile. Such a hexagon reports REGIME_SLIP_POS (REGIME_SLIP_NEG above
+!> 90 deg): it slides. hex_solve implements the limit; hex_solve_batch hands it every hexagon
+!> whose angle is near or below phi_g (within the 0.05 rad its fast path can move). With
+!> alpha > phi_g (Table 2: 42.8 > 20 deg) the limit never binds and the results are bit for
+!> bit those of the Coulomb law alone. In the implicit-function derivatives the limit
+!> N1 tan(alpha) depends on alpha: d(N1 tan a)/da = dN1/da tan a + N1/cos^2 a, and at fixed
+!> alpha d(N1 tan a)/dz = tan a dN1/dz.
 !> The incremental system of Eq. 20 is the linearisation of these relations; here they are
 !> solved exactly at the end of each sub-increment, so equilibrium never drifts.
 !>
@@ -39,7 +58,8 @@ module hm_hexagon
   private
 
   integer, parameter, public :: REGIME_STICK = 0     !! both contacts closed, contact 1 sticks
-  integer, parameter, public :: REGIME_SLIP_POS = 1  !! contact 1 slides, T1 = +tan(phi_g) N1
+  !> contact 1 slides, T1 = +N1 min(tan(phi_g), tan(alpha)) (Coulomb or side-force limit)
+  integer, parameter, public :: REGIME_SLIP_POS = 1
   integer, parameter, public :: REGIME_SLIP_NEG = -1 !! contact 1 slides, T1 = -tan(phi_g) N1
   integer, parameter, public :: REGIME_OPEN = 2      !! a contact is open: no force (mechanism)
 
@@ -77,7 +97,7 @@ module hm_hexagon
     real(wp) :: ds1(4), ds2(4), dv(4)  !! their d / d z
   end type hex_result
 
-  public :: hex_solve, hex_solve_batch, hex_init, rotate_angle, expm_small
+  public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small
 
 contains
 
@@ -136,9 +156,9 @@ contains
     real(wp) :: d0, kn, kt, mu, delta, lo, hi, c, s, d1, d2, n1, n2, tt, lim, t, xi
     real(wp) :: dd1, dd2, dn1, dn2, dtx, f, fp, stp, newd, inv2s, inv_s, inv_fp, prev
     real(wp) :: pn1(4), pn2(4), pd2(4), pt(4), fz(4), dn1z(4), dn2z(4), dd2z(4), dtz(4)
-    real(wp) :: f2, df2(4)
+    real(wp) :: f2, df2(4), inv_c, tanb
     integer :: it, reg
-    logical :: bracketed
+    logical :: bracketed, side
 
     d0 = p%d0
     kn = p%kn
@@ -158,7 +178,9 @@ contains
     bracketed = .false.
     ok = .false.
     reg = REGIME_STICK
+    side = .false.
     xi = 0.0_wp
+    tanb = 0.0_wp
     inv_s = 1.0_wp
     inv_fp = -1.0_wp
     prev = 0.0_wp
@@ -193,7 +215,16 @@ contains
       dn2 = -kn*dd2
       tt = t0 + kt*d1*delta         ! elastic trial of Eq. 19
       lim = mu*n1                   ! Coulomb limit on the end-of-step normal force
-      if (abs(tt) <= lim) then
+      side = tt*c*inv_s > n1 .and. s < mu*abs(c)
+      if (side) then
+        ! side-force limit (module header): the trial would pull the side grain outward
+        ! (F2 < 0) within the Coulomb cone; contact 1 slides at F2 = 0, T1 = N1 tan(alpha)
+        inv_c = 1.0_wp/c
+        tanb = s*inv_c
+        reg = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)
+        t = n1*tanb
+        dtx = dn1*tanb + n1*inv_c*inv_c
+      else if (abs(tt) <= lim) then
         reg = REGIME_STICK
         t = tt
         dtx = kt*(d1 + delta*dd1)
@@ -229,14 +260,19 @@ contains
           d2 = l1 - 2.0_wp*d1*c
           n1 = kn*(d0 - d1)
           n2 = kn*(d0 - d2)
-          if (reg == REGIME_STICK) then
-            t = t0 + kt*d1*delta
+          tt = t0 + kt*d1*delta
+          if (side) then
+            tanb = s/c
+            t = n1*tanb
+          else if (reg == REGIME_STICK) then
+            t = tt
           else
             t = xi*mu*n1
           end if
-          ! the step must not have crossed the stick/slip kink; else evaluate there properly
-          ok = (reg == REGIME_STICK .and. abs(t) <= mu*n1) .or. &
-               (reg /= REGIME_STICK .and. abs(t0 + kt*d1*delta) > mu*n1)
+          ! the step must not have crossed a kink (stick/slip, side limit); else evaluate there
+          ok = (side .eqv. (tt*c*inv_s > n1 .and. s < mu*abs(c))) .and. (side .or. &
+               (reg == REGIME_STICK .and. abs(tt) <= mu*n1) .or. &
+               (reg /= REGIME_STICK .and. abs(tt) > mu*n1))
           if (ok) exit
           cycle
         end if
@@ -276,7 +312,9 @@ contains
     pd2 = [1.0_wp, -c*inv_s, 0.0_wp, 0.0_wp]
     pn1 = [0.0_wp, -kn*inv2s, 0.0_wp, 0.0_wp]
     pn2 = -kn*pd2
-    if (reg == REGIME_STICK) then
+    if (side) then
+      pt = tanb*pn1
+    else if (reg == REGIME_STICK) then
       pt = [0.0_wp, kt*delta*inv2s, -kt*d1, 1.0_wp]
     else
       pt = xi*mu*pn1
@@ -312,8 +350,8 @@ contains
   !> hexagon; the hexagons with both contacts closed are packed together and pass B evaluates
   !> again and takes the last step (TOL_QUAD); mechanisms get the closed form of open_hexagon.
   !> Hexagons that leave this fast path (an open contact met on the way, a stick/slip kink
-  !> crossed, a large step) are solved by hex_solve. The results are those of hex_solve to its
-  !> convergence tolerance.
+  !> crossed, a large step, an opening angle where the side-force limit may bind) are solved
+  !> by hex_solve. The results are those of hex_solve to its convergence tolerance.
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
                                   s1, s2, v, ds1, ds2, dv, ok)
     type(hex_params), intent(in) :: p     !! contact constants
@@ -331,7 +369,7 @@ contains
     real(wp) :: d0, kn, kt, mu, hh
     real(wp) :: inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, tt, lim, xi, dtx, f, fp, inv_fp
     real(wp) :: delta, stp, cc, ss, inv2s, pd2b, pn1b, pn2b, ptb, fzb, daa, dab
-    real(wp) :: f2, q, e2, rr, rr2, m, sr
+    real(wp) :: f2, q, e2, rr, rr2, m, sr, sidem
     real(wp) :: bad(nk), mech(nk)
     ! packed closed hexagons
     real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk)
@@ -347,6 +385,12 @@ contains
     mu = p%mu
     hh = 0.5_wp*p%h
     ok = .true.
+    ! The side-force limit (module header) needs sin(alpha) < tan(phi_g) |cos(alpha)|. The fast
+    ! path moves alpha by less than 0.05 rad + TOL_QUAD, over which sin - mu |cos| changes by
+    ! at most sqrt(1 + mu^2) per radian: where it exceeds sidem at alpha_old the limit cannot
+    ! bind, elsewhere (alpha near or below phi_g) hex_solve takes the hexagon. [choice: one
+    ! compare per hexagon here; vectorising the limit cost 8 % on every hexagon]
+    sidem = 6.0e-2_wp*sqrt(1.0_wp + mu*mu)
 
     ! Kinematic localisation (Eqs 9-10), integrated exactly over the step; then pass A:
     ! Eq. 14 at alpha_old (delta = 0, no rotation needed) and one Newton step. Conditions are
@@ -396,7 +440,10 @@ contains
       f = n2 - n1*pc0(j) - tt*ps0(j)
       fp = dn2 - dn1*pc0(j) + n1*ps0(j) - dtx*ps0(j) - tt*pc0(j)
       pdl(j) = -f/fp
-      pbad(j) = max(d1 - d0, d2 - d0, fp, abs(pdl(j)) - 5.0e-2_wp)
+      ! a hexagon whose side-force limit could bind on the fast path goes to hex_solve (see
+      ! sidem); the passes here know only the Coulomb limit
+      pbad(j) = max(d1 - d0, d2 - d0, fp, abs(pdl(j)) - 5.0e-2_wp, &
+                    sidem - (ps0(j) - mu*abs(pc0(j))))
     end do
     ! hexagons whose first evaluation is not usable go to hex_solve; the rest stay packed
     bad = -1.0_wp
@@ -664,12 +711,35 @@ contains
     r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + d2)
   end subroutine open_hexagon
 
+  !> REGIME_* of a stored hexagon state (for reports such as hm_hmodel:hmodel_fabric; not used
+  !> by the solves, which know their regime): open if a contact carries no force, sliding on
+  !> the side-force limit (F2 = 0 within a relative 1e-12, where it is tighter than Coulomb) or
+  !> on the Coulomb limit (|T1| = tan(phi_g) N1 within 1e-12), else sticking.
+  pure elemental integer function hex_regime(mu, c, s, n1, n2, t1)
+    real(wp), intent(in) :: mu        !! tan(phi_g) (-)
+    real(wp), intent(in) :: c, s      !! cos, sin of alpha (-)
+    real(wp), intent(in) :: n1, n2    !! normal forces (force)
+    real(wp), intent(in) :: t1        !! tangential force of contact 1 (force)
+    if (n1 <= 0.0_wp .or. n2 <= 0.0_wp) then
+      hex_regime = REGIME_OPEN
+    else if (t1*c >= n1*s*(1.0_wp - 1.0e-12_wp) .and. s < mu*abs(c)) then
+      hex_regime = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)
+    else if (abs(t1) >= mu*n1*(1.0_wp - 1.0e-12_wp)) then
+      hex_regime = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, t1 > 0.0_wp)
+    else
+      hex_regime = REGIME_STICK
+    end if
+  end function hex_regime
+
   !> Forces and lengths of a hexagon at opening angle alpha carrying the principal stresses
   !> s1 (along n) and s2 (along t). Solves Eq. 14 and Eqs 22-23 for N1, T1, N2 with the
   !> overlaps d = 2 rg - N/kn by fixed-point iteration (contraction factor N/(kn rg), tiny).
-  !> `ok` is false if the forces are not admissible (N <= 0 or |T1| > tan(phi_g) N1); then
-  !> `ratio` = |T1|/N1 tells by how much.
-  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio)
+  !> `ok` is false if the forces are not admissible (N <= 0, |T1| > tan(phi_g) N1, or a tensile
+  !> side force F2 = N1 sin(alpha) - T1 cos(alpha) < 0, i.e. T1 > N1 tan(alpha) for alpha below
+  !> 90 deg: the side-force limit of hex_solve); then `ratio` = |T1|/N1 tells by how much, and
+  !> `side` is true when the side-force limit, not Coulomb, is what the state violates (a
+  !> Coulomb violation is reported as such even where both are violated).
+  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio, side)
     type(hex_params), intent(in) :: p   !! contact constants
     real(wp), intent(in) :: c, s        !! cos, sin of alpha_0 (-)
     real(wp), intent(in) :: s1, s2      !! hexagon stresses along n and t, compression > 0
@@ -677,9 +747,10 @@ contains
     real(wp), intent(out) :: l1, l2     !! hexagon length and width (length)
     logical, intent(out) :: ok          !! forces admissible
     real(wp), intent(out) :: ratio      !! |T1| / N1 (-)
+    logical, intent(out), optional :: side  !! refused for a tensile side force (F2 < 0)
     real(wp) :: d1, d2, v, n1, n2, f2
     integer :: it
-    logical :: conv
+    logical :: conv, sideko
     d1 = p%d0
     d2 = p%d0
     n1 = 0.0_wp
@@ -703,13 +774,21 @@ contains
     ratio = huge(1.0_wp)
     if (n1 > 0.0_wp) ratio = abs(t)/n1
     ok = n1 > 0.0_wp .and. n2 > 0.0_wp .and. ratio <= p%mu*(1.0_wp + 1.0e-12_wp)
+    ! side force F2 (= v s2/(2 l2) = N1 s - T1 c): a hexagon cannot hold it tensile; with
+    ! tan(alpha_0) >= tan(phi_g) Coulomb already refuses every F2 < 0
+    sideko = ok .and. f2 < -1.0e-12_wp*n1
+    if (sideko) ok = .false.
     if (.not. conv) then
       ! the overlaps did not settle: the forces are not small against kn rg (too soft a
       ! contact for this stress); ratio < 0 tells the caller
       ok = .false.
+      sideko = .false.
       ratio = -1.0_wp
     end if
+    if (present(side)) side = sideko
     if (ok .and. abs(t) > p%mu*n1) t = sign(p%mu*n1, t)
+    ! within round-off of the side-force limit: onto it (F2 = 0), as onto the Coulomb limit
+    if (ok .and. f2 < 0.0_wp) t = n1*s/c
   end subroutine hex_init
 
 end module hm_hexagon

@@ -54,7 +54,7 @@ def test_recovery_hmodel_within_standard_errors(hmodel_fit):
         assert err <= 0.05*abs(true), name
         assert 0 < f.stderr[name] < 0.1*abs(true)
     for mf in f.misfit:
-        for q, (rms, rel, mx) in mf.items():
+        for q, (_rms, rel, _mx) in mf.items():
             assert 0.005 < rel < 0.015, (q, rel)
     assert not f.undetermined, f.diagnostics
     assert f.material == hmicro.HModel(**{**TRUE, **f.params})
@@ -165,7 +165,7 @@ def test_inadmissible_start_gives_the_kernels_alpha0_message():
     t = noisy_tests(hmicro.HModel(**TRUE), "drained_biaxial", steps=20)
     bad = hmicro.HModel(**{**START, "alpha0": 35.0})
     with pytest.raises(FitError, match=r"start cannot be simulated.*ALPHA0 must lie in "
-                                       r"\[ *41\.8\d, *65\.3\d\] deg"):
+                                       r"\[ *41\.8\d*, *65\.3\d*\] deg"):
         hmicro.fit(bad, t, FREE, executor="serial")
 
 
@@ -236,12 +236,11 @@ def test_cli_fit_user_mistakes_are_one_line(tmp_path, capsys):
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
-    assert str(spec) in err and "[fit]" in err and "'multistrat' (did you mean 'multistart'?)" \
-        in err
+    assert str(spec) in err and "[fit] multistrat: unknown key; did you mean multistart?" in err
     spec.write_text(base.replace("kn = 1.0e6 ", 'kn = "1e6" '))
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "[material] kn: must be a number, got '1e6'" in err
+    assert len(err.splitlines()) == 1 and "[material] kn: '1e6' is a string, not a number" in err
     spec.write_text(base.replace("kn = [1e5, 1e8]", "kn = [2e6, 1e8]"))
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
@@ -250,6 +249,15 @@ def test_cli_fit_user_mistakes_are_one_line(tmp_path, capsys):
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "db999.csv" in err and "cannot read" in err
+    from hmicro.cli_fit import load_sweep_spec
+    sw = load_sweep_spec(ROOT / "examples" / "sweep_biaxial.toml")
+    assert sw["test"] == "drained_biaxial" and sw["params"]["phi_g"] == [15.0, 20.0, 25.0, 30.0]
+    bad = tmp_path / "s.toml"
+    bad.write_text((ROOT / "examples" / "sweep_biaxial.toml").read_text().replace(
+        "axial_strain = 0.10", "axial_strian = 0.10"))
+    assert main(["sweep", str(bad), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "[test] axial_strian: unknown key" in err
 
 
 @pytest.mark.parametrize("kind, model, kw", [

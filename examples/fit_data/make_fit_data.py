@@ -20,7 +20,10 @@ NOISE = 0.01
 SEED = 20261215
 
 
-def make(out: Path = Path(__file__).resolve().parent) -> list[Path]:
+HERE = Path(__file__).resolve().parent
+
+
+def make(out: Path = HERE) -> list[Path]:
     mat = hmicro.HModel(**TRUE)
     rng = np.random.default_rng(SEED)
     paths = []

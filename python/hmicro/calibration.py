@@ -213,7 +213,7 @@ class _Problem:
         for spec, d, f, out in zip(self.specs, self.data, self.factor, outs):
             if isinstance(out, tuple):
                 failed.append((spec.label, out[1], out[2]))
-                for dk, fk in zip(d, f):
+                for dk in d:
                     parts.append(np.full(len(dk), _PENALTY/math.sqrt(len(dk))))
                 continue
             for q, dk, fk in zip(spec.quantities, d, f):

@@ -38,30 +38,48 @@ local processes, ``--workers 1`` runs them in this process.
 """
 from __future__ import annotations
 
-import sys
 import tomllib
 from pathlib import Path
 
-from ._errors import KernelError
+from ._errors import SpecError
 from .calibration import FitError, fit
-from .driver import DriverError
-from .labdata import LabDataError, parse_quantity, read_lab_test
-from .materials import HModel, MicroDirectional
+from .labdata import parse_quantity, read_lab_test
 from .sweep import sweep
 
-__all__ = ["SpecError", "load_fit_spec", "load_sweep_spec", "add_commands", "cmd_fit",
-           "cmd_sweep"]
+__all__ = ["load_fit_spec", "load_sweep_spec", "add_commands", "cmd_fit", "cmd_sweep"]
 
-_MODELS = {"hmodel": (HModel, "paper_table2"), "microdirectional": (MicroDirectional,
-                                                                    "paper_table1")}
-_FIT_KEYS = {"free", "multistart", "seed", "weights", "quantities", "steps", "diff_step",
-             "max_nfev"}
-_DATA_KEYS = {"file", "label", "test", "p0", "columns", "extension", "R"}
-_DRIVER_KEYS = {"tol", "max_iter", "max_cutbacks"}
-
-
-class SpecError(ValueError):
-    """A fit or sweep spec that cannot be used; the message names the file, table and key."""
+#: The tables of a fit spec and of a sweep spec besides [material], [test] and [driver],
+#: which are those of `hmicro run` (hmicro.spec.SCHEMA): {key: (kind, required, text)}
+FIT_SCHEMA = {
+    "": {"description": ("string", False, "a title for the fit"),
+         "material": ("table", True, "the start (the material of hmicro run)"),
+         "fit": ("table", True, "free parameters and options of hmicro.fit"),
+         "driver": ("table", False, "driver options"),
+         "data": ("steps", True, "[[data]] tables, one per lab-data file")},
+    "fit": {"free": ("table", True, "free parameter = [lower, upper]"),
+            "multistart": ("integer", False, "further Latin-hypercube starts (default 0)"),
+            "seed": ("integer", False, "seed of the Latin hypercube (default 0)"),
+            "weights": ("table", False, "quantity = weight (default 1)"),
+            "quantities": ("string list", False, "quantities to fit, e.g. [\"q\"]"),
+            "steps": ("integer", False, "increments of every simulation"),
+            "diff_step": ("positive", False, "finite-difference step (default 1e-3)"),
+            "max_nfev": ("integer", False, "most residual evaluations of the optimiser")},
+    "data": {"file": ("string", True, "the CSV file, relative to the spec's folder"),
+             "label": ("string", False, "name in the report (default: the file's stem)"),
+             "test": ("string", False, "the test kind, when the file has no # test line"),
+             "p0": ("p0", False, "initial pressure in Pa, or a string with a unit "
+                                 "(\"100 kPa\"), when the file has no # p0 line"),
+             "columns": ("table", False, "the file's headers -> vocabulary names [units]"),
+             "extension": ("boolean", False, "an extension test"),
+             "R": ("number", False, "deps_2 = R deps_1 of a proportional path")},
+}
+SWEEP_SCHEMA = {
+    "": {"description": ("string", False, "a title for the sweep"),
+         "material": ("table", True, "the base material (the material of hmicro run)"),
+         "test": ("table", True, "the lab test and its arguments (as for hmicro run)"),
+         "sweep": ("table", True, "parameter = [values] (a grid), or points = [{...}]"),
+         "driver": ("table", False, "driver options")},
+}
 
 
 def _load(path: Path) -> dict:
@@ -69,151 +87,122 @@ def _load(path: Path) -> dict:
         with open(path, "rb") as fh:
             return tomllib.load(fh)
     except OSError as err:
-        raise SpecError(f"{path}: cannot read the spec ({err.strerror or err})") from None
+        raise SpecError(path, "", "", f"cannot read the spec ({err.strerror or err})") from None
     except tomllib.TOMLDecodeError as err:
-        raise SpecError(f"{path}: not valid TOML: {err}") from None
+        raise SpecError(path, "", "", f"not valid TOML: {err}") from None
 
 
-def _unknown(path, table, got, known):
-    bad = sorted(set(got) - set(known))
-    if bad:
-        import difflib
-        hints = []
-        for b in bad:
-            m = difflib.get_close_matches(b, sorted(known), n=1)
-            hints.append(f"{b!r}" + (f" (did you mean {m[0]!r}?)" if m else ""))
-        raise SpecError(f"{path}: [{table}]: unknown key(s) {', '.join(hints)}; allowed: "
-                        f"{', '.join(sorted(known))}")
-
-
-def _material(path: Path, tab) -> object:
+def _check(path, table, tab, schema, label=None) -> dict:
+    """hmicro.spec's table check, with this module's own kinds handled here."""
+    from .spec import _table
+    own = {k: v for k, v in schema.items() if v[0] in ("string list", "p0")}
+    # own kinds are checked below; in the schema given to _table they only name the key
+    plain = {k: (("string", False, v[2]) if k in own else v) for k, v in schema.items()}
     if not isinstance(tab, dict):
-        raise SpecError(f"{path}: [material] must be a table")
-    tab = dict(tab)
-    model = tab.pop("model", "hmodel")
-    if model not in _MODELS:
-        raise SpecError(f"{path}: [material] model = {model!r}: one of {', '.join(_MODELS)}")
-    cls, known = _MODELS[model]
-    preset = tab.pop("preset", None)
-    import dataclasses
-    fields = {f.name: f.type for f in dataclasses.fields(cls) if f.init}
-    _unknown(path, "material", tab, fields)
-    for k, v in tab.items():
-        want_int = fields[k] in (int, "int")
-        ok = (isinstance(v, int) if want_int else isinstance(v, (int, float)))
-        if isinstance(v, bool) or not ok:
-            kind = "an integer" if want_int else "a number"
-            raise SpecError(f"{path}: [material] {k}: must be {kind}, got {v!r}")
-    try:
-        if preset is None:
-            return cls(**tab)
-        if preset != known:
-            raise SpecError(f"{path}: [material] preset = {preset!r}: for model {model!r} the "
-                            f"preset is {known!r}")
-        return getattr(cls, preset)(**tab)
-    except TypeError as err:
-        raise SpecError(f"{path}: [material]: {err}") from None
-    except KernelError as err:
-        raise SpecError(f"{path}: [material]: {err}") from None
+        raise SpecError(path, label or table, "", "must be a table")
+    unknown = {k: v for k, v in tab.items() if k not in schema}
+    out = _table(path, table, {**{k: v for k, v in tab.items() if k not in own}, **unknown},
+                 plain, label)
+    for k, (kind, _, text) in own.items():
+        if k not in tab:
+            continue
+        v = tab[k]
+        if kind == "string list" and not (isinstance(v, list)
+                                          and all(isinstance(x, str) for x in v)):
+            raise SpecError(path, label or table, k, f"{v!r} is not a list of strings", text)
+        if kind == "p0":
+            if isinstance(v, str):
+                v = parse_quantity(v, f"{path}: [{label or table}] p0")[0]
+            elif isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                raise SpecError(path, label or table, k, f"{v!r} is not a pressure", text)
+        out[k] = v
+    return out
 
 
-def _driver(path, doc) -> dict:
-    d = doc.get("driver", {})
-    if not isinstance(d, dict):
-        raise SpecError(f"{path}: [driver] must be a table")
-    _unknown(path, "driver", d, _DRIVER_KEYS)
-    return dict(d)
+def _unknown_top(path, doc, schema):
+    from .spec import _table
+    if "data" in schema and "data" in doc and not (
+            isinstance(doc["data"], list) and all(isinstance(d, dict) for d in doc["data"])):
+        raise SpecError(path, "", "data", "write the test files as [[data]] tables",
+                        'one per file: [[data]] then file = "db100.csv"')
+    _table(path, "", doc, schema)
 
 
 def load_fit_spec(path) -> dict:
-    """Parse a fit spec: material, tests (LabTest), fit keyword arguments."""
+    """Parse and check a fit spec: material, tests (LabTest), fit keyword arguments."""
+    from .spec import SCHEMA, _material
     path = Path(path)
     doc = _load(path)
-    _unknown(path, "top level", doc, {"description", "material", "fit", "driver", "data"})
-    for t in ("material", "fit", "data"):
-        if t not in doc:
-            raise SpecError(f"{path}: a [{t}] table is required"
-                            + (" ([[data]], one per test file)" if t == "data" else ""))
+    _unknown_top(path, doc, FIT_SCHEMA[""])
     mat = _material(path, doc["material"])
-    f = doc["fit"]
-    if not isinstance(f, dict):
-        raise SpecError(f"{path}: [fit] must be a table")
-    _unknown(path, "fit", f, _FIT_KEYS)
-    if "free" not in f or not isinstance(f["free"], dict) or not f["free"]:
-        raise SpecError(f"{path}: [fit] free: give the free parameters as "
-                        f"free = {{ kn = [1e5, 1e8], ... }}")
+    f = _check(path, "fit", doc["fit"], FIT_SCHEMA["fit"])
     free = {}
     for k, v in f["free"].items():
         if (not isinstance(v, list) or len(v) != 2
                 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
-            raise SpecError(f"{path}: [fit] free.{k}: must be [lower, upper] (two numbers), "
-                            f"got {v!r}")
+            raise SpecError(path, "fit", f"free.{k}", f"{v!r} is not [lower, upper]",
+                            "two numbers, e.g. kn = [1e5, 1e8]")
         free[k] = (float(v[0]), float(v[1]))
-    kw = {k: f[k] for k in ("multistart", "seed", "steps", "diff_step", "max_nfev") if k in f}
-    for k in ("multistart", "seed", "steps", "max_nfev"):
-        if k in kw and (not isinstance(kw[k], int) or isinstance(kw[k], bool) or kw[k] < 0):
-            raise SpecError(f"{path}: [fit] {k}: must be a non-negative integer, got {kw[k]!r}")
+    kw = {k: f[k] for k in ("multistart", "seed", "steps", "diff_step", "max_nfev",
+                            "quantities") if k in f}
     if "weights" in f:
-        if not isinstance(f["weights"], dict):
-            raise SpecError(f"{path}: [fit] weights: a table quantity = weight")
+        for k, v in f["weights"].items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise SpecError(path, "fit", f"weights.{k}", f"{v!r} is not a number")
         kw["weights"] = {k: float(v) for k, v in f["weights"].items()}
-    if "quantities" in f:
-        kw["quantities"] = list(f["quantities"])
-    data = doc["data"]
-    if not isinstance(data, list) or not data:
-        raise SpecError(f"{path}: [[data]]: give one [[data]] table per test file")
     tests = []
-    for i, d in enumerate(data):
-        where = f"[[data]] #{i + 1}"
-        if not isinstance(d, dict):
-            raise SpecError(f"{path}: {where}: must be a table")
-        _unknown(path, f"data #{i + 1}", d, _DATA_KEYS)
-        if "file" not in d:
-            raise SpecError(f"{path}: {where}: key file is required (the CSV, relative to the "
-                            f"spec)")
-        opts = {k: d[k] for k in ("label", "test", "columns", "extension", "R") if k in d}
-        if "p0" in d:
-            p0 = d["p0"]
-            if isinstance(p0, str):
-                p0 = parse_quantity(p0, f"{path}: {where} p0")[0]
-            opts["p0"] = float(p0)
-        tests.append(read_lab_test(path.parent / d["file"], **opts))
+    for i, d in enumerate(doc["data"]):
+        d = _check(path, "data", d, FIT_SCHEMA["data"], label=f"[[data]] #{i + 1}")
+        opts = {k: d[k] for k in ("label", "test", "columns", "extension", "R", "p0") if k in d}
+        tests.append(read_lab_test(path.parent / d.pop("file"), **opts))
+    driver = _check(path, "driver", doc.get("driver", {}), SCHEMA["driver"])
+    driver.pop("progress", None)             # the fit's own status line (--progress)
     return {"path": path, "description": doc.get("description", path.stem), "material": mat,
-            "tests": tests, "free": free, "fit": kw, "driver": _driver(path, doc)}
+            "tests": tests, "free": free, "fit": kw, "driver": driver}
 
 
 def load_sweep_spec(path) -> dict:
-    """Parse a sweep spec: material, test name and arguments, grid or points, batch."""
-    from . import lab
+    """Parse and check a sweep spec: material, test name and arguments, grid or points,
+    batch."""
+    from .spec import SCHEMA, _TESTS, _material, _near, _test_schema
     path = Path(path)
     doc = _load(path)
-    _unknown(path, "top level", doc, {"description", "material", "test", "sweep", "driver"})
-    for t in ("material", "test", "sweep"):
-        if t not in doc:
-            raise SpecError(f"{path}: a [{t}] table is required")
+    _unknown_top(path, doc, SWEEP_SCHEMA[""])
     mat = _material(path, doc["material"])
-    t = dict(doc["test"])
-    name = t.pop("name", None)
-    tests = [n for n in lab.__all__ if n != "run_steps"]
-    if name not in tests:
-        raise SpecError(f"{path}: [test] name: one of {', '.join(tests)}, got {name!r}")
+    t = doc["test"]
+    if not isinstance(t, dict):
+        raise SpecError(path, "test", "", "must be a table")
+    name = t.get("name")
+    if name not in _TESTS:
+        near = _near(str(name), _TESTS)
+        raise SpecError(path, "test", "name", f"unknown test {name!r}",
+                        (f"did you mean {near!r}? " if near else "")
+                        + f"one of {', '.join(sorted(_TESTS))}")
+    args = _check(path, "test", t, _test_schema(name))
+    args.pop("name")
     sw = dict(doc["sweep"])
     batch = sw.pop("batch", None)
+    if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int)
+                              or batch < 1):
+        raise SpecError(path, "sweep", "batch", f"{batch!r} is not a whole number >= 1")
     points = sw.pop("points", None)
     if points is not None and sw:
-        raise SpecError(f"{path}: [sweep]: give either points = [...] or parameter = [values], "
-                        f"not both")
+        raise SpecError(path, "sweep", "", "give either points = [...] or parameter = "
+                        "[values], not both")
+    if points is not None and not (isinstance(points, list)
+                                   and all(isinstance(p, dict) for p in points)):
+        raise SpecError(path, "sweep", "points", "must be a list of tables",
+                        "e.g. points = [{ phi_g = 20.0 }, { phi_g = 25.0, alpha0 = 50.0 }]")
     for k, v in sw.items():
         if not isinstance(v, list) or not v:
-            raise SpecError(f"{path}: [sweep] {k}: a list of values, got {v!r}")
-    from .sweep import _check_arguments
-    try:
-        _check_arguments(name, t)
-    except ValueError as err:
-        raise SpecError(f"{path}: [test] {err}") from None
-    t.update(_driver(path, doc))
+            raise SpecError(path, "sweep", k, f"{v!r} is not a list of values",
+                            "e.g. phi_g = [15.0, 20.0, 25.0]")
+    driver = _check(path, "driver", doc.get("driver", {}), SCHEMA["driver"])
+    driver.pop("progress", None)             # the sweep's own progress bar (--progress)
+    args.update(driver)
     return {"path": path, "description": doc.get("description", path.stem), "material": mat,
-            "test": name, "kwargs": t, "params": sw or None, "points": points, "batch": batch}
+            "test": name, "kwargs": args, "params": sw or None, "points": points,
+            "batch": batch}
 
 
 def _executor(args):
@@ -224,55 +213,39 @@ def _executor(args):
     return None
 
 
-def _fail(err) -> int:
-    if isinstance(err, OSError) and not isinstance(err, LabDataError) and err.filename:
-        err = f"{err.filename}: {err.strerror or err}"
-    print(f"hmicro: error: {err}", file=sys.stderr)
-    return 2
-
-
 def cmd_fit(args) -> int:
+    from .cli import _out_dir
+    spec = load_fit_spec(args.spec)
+    out = _out_dir(args.out)
     try:
-        spec = load_fit_spec(args.spec)
         res = fit(spec["material"], spec["tests"], spec["free"], executor=_executor(args),
                   progress=True if args.progress else None, **spec["fit"], **spec["driver"])
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "material.toml").write_text(res.to_toml())
-        (out / "report.md").write_text(res.report())
-        try:
-            res.plot(out / "fit.png")
-            figure = "fit.png"
-        except ImportError:
-            figure = "no figure (matplotlib is not installed: pip install 'hmicro[plot]')"
-        for t, r in zip(res.tests, res.results):
-            r.to_csv(out / f"{t.label}.csv")
-    except (SpecError, FitError, LabDataError, KernelError, DriverError, OSError) as err:
-        if getattr(args, "debug", False):
-            raise
-        if isinstance(err, FitError):
-            return _fail(f"{args.spec}: [fit]: {err}")
-        return _fail(err)
+    except FitError as err:
+        raise SpecError(spec["path"], "fit", "", str(err)) from err
+    (out / "material.toml").write_text(res.to_toml())
+    (out / "report.md").write_text(res.report())
+    try:
+        res.plot(out / "fit.png")
+        figure = "fit.png"
+    except ImportError:
+        figure = "no figure (matplotlib is not installed: pip install 'hmicro[plot]')"
+    for t, r in zip(res.tests, res.results):
+        r.to_csv(out / f"{t.label}.csv")
     print(res.report())
     print(f"wrote {out / 'material.toml'}, report.md, {figure} and a CSV per test in {out}")
     return 0
 
 
 def cmd_sweep(args) -> int:
-    try:
-        spec = load_sweep_spec(args.spec)
-        table = sweep(spec["material"], spec["test"], params=spec["params"],
-                      points=spec["points"], executor=_executor(args),
-                      progress=True if args.progress else None, batch=spec["batch"],
-                      **spec["kwargs"])
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        table.to_csv(out / "sweep.csv")
-        (out / "sweep.md").write_text(table.to_markdown())
-    except (SpecError, KernelError, DriverError, OSError, ValueError) as err:
-        if getattr(args, "debug", False):
-            raise
-        return _fail(err)
+    from .cli import _out_dir
+    spec = load_sweep_spec(args.spec)
+    out = _out_dir(args.out)
+    table = sweep(spec["material"], spec["test"], params=spec["params"],
+                  points=spec["points"], executor=_executor(args),
+                  progress=True if args.progress else None, batch=spec["batch"],
+                  **spec["kwargs"])
+    table.to_csv(out / "sweep.csv")
+    (out / "sweep.md").write_text(table.to_markdown())
     print(table.to_markdown(max_rows=50))
     print(f"{len(table)} runs of {spec['test']} in {table.wall_time:.2f} s on {table.executor}; "
           f"wrote {out / 'sweep.csv'} and {out / 'sweep.md'}")
@@ -293,5 +266,4 @@ def add_commands(sub) -> None:
         p.add_argument("--workers", type=int, default=None,
                        help="local worker processes (1: in this process; default: the CPUs)")
         p.add_argument("--progress", action="store_true", help="progress on stderr")
-        p.add_argument("--debug", action="store_true", help="show tracebacks")
         p.set_defaults(func=func)

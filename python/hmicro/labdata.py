@@ -382,7 +382,7 @@ def read_lab_test(path, columns: dict | None = None, test: str | None = None,
     values = {name: np.empty(len(rows)) for _, name, _, _, _ in cols}
     for i, (lineno, line) in enumerate(rows):
         rc = next(csv.reader([line], delimiter=delimiter))
-        for pos, name, unit, fac, raw in cols:
+        for pos, name, _unit, fac, raw in cols:
             wc = f"{where}, line {lineno} (data row {i + 1}), column {pos + 1} {raw!r}"
             if pos >= len(rc) or not rc[pos].strip():
                 raise LabDataError(f"{wc}: empty cell")

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _kernelapi as K
+from . import _units
 
 __all__ = ["HModel", "MicroDirectional", "MODEL_HMICRO", "MODEL_MICRODIR"]
 
@@ -28,7 +29,7 @@ class HModel:
         (below 60 deg). Must make the initial forces admissible, see :meth:`alpha0_range`.
     rg : float
         Grain radius (length). Sets the free contact length 2 rg and the layer thickness
-        2 rg, hence the ratio kn / (p rg) that governs the response (MODEL_NOTES, length scale).
+        2 rg, hence the ratio kn / (p rg) that governs the response (docs/hmodel.md#length-scale).
     ndir : int
         Number of hexagon directions over [0, pi).
     p0 : float
@@ -39,6 +40,8 @@ class HModel:
     de_max : float
         Largest strain increment accepted (larger: cutback); 0: kernel default 0.05.
 
+    Notes
+    -----
     Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
     """
 
@@ -56,12 +59,19 @@ class HModel:
     model = MODEL_HMICRO
 
     def __post_init__(self):
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
+        _units.check_constants(self, stacklevel=4)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod
     def paper_table2(cls, **overrides) -> "HModel":
         """Table 2 of the paper in SI units: kn = 1000 kN/m, kt = 500 kN/m, phi_g = 20 deg,
-        alpha0 = 42.8 deg; rg = 1 mm [choice, MODEL_NOTES: the paper gives no grain size]."""
+        alpha0 = 42.8 deg; rg = 1 mm [choice: the paper gives no grain size,
+        docs/hmodel.md#length-scale]."""
         args = dict(kn=1.0e6, kt=5.0e5, phi_g=20.0, alpha0=42.8, rg=1.0e-3, ndir=90, p0=200e3)
         args.update(overrides)
         return cls(**args)
@@ -74,7 +84,7 @@ class HModel:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod
@@ -144,6 +154,12 @@ class MicroDirectional:
     model = MODEL_MICRODIR
 
     def __post_init__(self):
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
+        _units.check_constants(self, stacklevel=4)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
 
     @classmethod
@@ -165,7 +181,7 @@ class MicroDirectional:
 
     @property
     def nstatv(self) -> int:
-        """Number of state variables (*DEPVAR) the UMAT needs."""
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
         return self._nstatv
 
     @staticmethod
