@@ -8,7 +8,7 @@ trust-region reflective) minimises
     cost = 1/2 sum_t sum_k sum_i [ w_tk (model_tki - data_tki) / (s_tk sqrt(n_t)) ]^2
 
 over the free parameters: t the tests, k the fitted quantities of a test, i its n_t data
-points, s_tk = max_i |data_tki| the scale of the quantity in that test (so that q in kPa and a
+points, s_tk = max_i abs(data_tki) the scale of the quantity in that test (so that q in kPa and a
 strain in % weigh alike, and a test weighs the same whatever its number of points), and w_tk
 a weight, 1 unless ``weights`` says otherwise. Stiffnesses (kn, kt; dens of the
 microdirectional model) are fitted as log10, the others as they are.
@@ -276,7 +276,7 @@ class _Evaluator:
 
     def steps(self, x) -> np.ndarray:
         """Finite-difference steps: diff_step in log10 units for the log-scaled parameters
-        (a relative change of 0.23 % for 1e-3), diff_step * max(1, |x|) for the others."""
+        (a relative change of 0.23 % for 1e-3), diff_step * max(1, abs(x)) for the others."""
         return np.array([self.h if lg else self.h*max(1.0, abs(v))
                          for v, lg in zip(x, self.p.log)])
 
@@ -399,7 +399,8 @@ def fit(material, tests: Sequence[LabTest], free: dict, weights: dict | None = N
     log_scale : sequence of str, optional
         Parameters fitted as log10 (default kn, kt, dens).
     diff_step : float
-        Finite-difference step, relative (times max(1, |x|) in the fitted coordinates).
+        Finite-difference step: in log10 units for the log-scaled parameters, times
+        ``max(1, abs(x))`` for the others (fitted coordinates).
     max_nfev, ftol, xtol, gtol
         Passed to ``scipy.optimize.least_squares``.
     steps : int, optional
