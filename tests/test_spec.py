@@ -90,4 +90,6 @@ def test_examples_match_the_schema():
     files = sorted(ex.glob("*.toml"))
     assert files
     for f in files:
+        if f.stem.startswith(("fit_", "sweep_")):
+            continue        # `hmicro fit` / `hmicro sweep` specs: tests/test_calibration.py
         load_spec(f)

@@ -32,6 +32,9 @@ from .point import MaterialPoint
 from .driver import Driver, DriverError, Step, run
 from .results import Result
 from . import lab, stability
+from .labdata import LabDataError, LabTest, read_lab_test
+from .calibration import Fit, FitError, fit
+from .sweep import SweepTable, sweep
 
 try:
     #: The installed package's version; its one source is ``project(version: ...)`` in meson.build.
@@ -50,6 +53,14 @@ __all__ = [
     "Result",
     "lab",
     "stability",
+    "LabTest",
+    "LabDataError",
+    "read_lab_test",
+    "fit",
+    "Fit",
+    "FitError",
+    "sweep",
+    "SweepTable",
     "KernelError",
     "ConfigurationError",
     "InitialStateError",

@@ -5,6 +5,8 @@
   hmicro paper --out DIR         the paper's sections 2 and 3.2: figures (PNG), tables (markdown)
   hmicro layout [--markdown]     PROPS and STATEV tables and an input-deck snippet
   hmicro calculix build|decks    CalculiX with the hmicro UMAT compiled in
+  hmicro fit SPEC.toml --out DIR fit a material to lab-data files (hmicro.cli_fit)
+  hmicro sweep SPEC.toml         a lab test over a parameter grid, one summary table
 
 A user mistake (a spec that does not match the schema, a parameter out of range, a missing
 file, an output folder that cannot be written) is one line on standard error,
@@ -156,9 +158,14 @@ def _add_fe(sub) -> None:
     add_fe_commands(sub)
 
 
+def _add_fit(sub) -> None:
+    from .cli_fit import add_commands            # fit, sweep
+    add_commands(sub)
+
+
 #: Sub-command registration: each entry adds its parser(s) to the argparse sub-parsers and sets
 #: ``func``; a new command is one more function in this list.
-COMMANDS = [_add_biaxial, _add_run, _add_paper, _add_fe]
+COMMANDS = [_add_biaxial, _add_run, _add_paper, _add_fe, _add_fit]
 
 
 def _version() -> str:
