@@ -91,6 +91,7 @@ kernel_sources = files(
   'fortran/hm_material.f90',
   'fortran/hm_umat.f90',
   'fortran/umat.f90',
+  'fortran/hm_udsm.f90',
   'fortran/hm_capi.f90',
   'fortran/hm_pointdriver.f90',
 )
@@ -129,8 +130,40 @@ py.extension_module('_kernel',
 )
 
 # ------------------------- shared library for FE hosts (umat_, hmicro_umat) ---
+# The PLAXIS-format UDSM (fortran/hm_udsm.f90) is exported from the same library. gfortran
+# defines its lower-case names (Kratos: user_mod, getparamcount, getstatevarcount); the
+# spellings PLAXIS looks up are linker aliases (gfortran refuses binding labels that differ
+# only in case).
+udsm_alias_args = []
+if host_machine.system() != 'darwin'
+  foreach pair : [['User_Mod', 'user_mod'], ['USER_MOD', 'user_mod'], ['User_mod', 'user_mod'],
+                  ['GetParamCount', 'getparamcount'], ['GETPARAMCOUNT', 'getparamcount'],
+                  ['GetStateVarCount', 'getstatevarcount'], ['GETSTATEVARCOUNT', 'getstatevarcount'],
+                  ['GetModelCount', 'getmodelcount'], ['GETMODELCOUNT', 'getmodelcount'],
+                  ['GetModelName', 'getmodelname'], ['GETMODELNAME', 'getmodelname'],
+                  ['GetParamName', 'getparamname'], ['GETPARAMNAME', 'getparamname'],
+                  ['GetParamUnit', 'getparamunit'], ['GETPARAMUNIT', 'getparamunit'],
+                  ['GetStateVarName', 'getstatevarname'], ['GETSTATEVARNAME', 'getstatevarname'],
+                  ['GetStateVarUnit', 'getstatevarunit'], ['GETSTATEVARUNIT', 'getstatevarunit']]
+    udsm_alias_args += ['-Wl,--defsym,' + pair[0] + '=' + pair[1]]
+  endforeach
+endif
 shared_library('hmicro_umat',
   link_whole: hm_core_lib,
+  link_args: udsm_alias_args,
+  link_language: 'fortran',
+  name_prefix: 'lib',
+  install: true,
+  install_dir: pkg_dir,
+)
+
+# Kratos GeoMechanics: its UMAT laws pass the shear in Kratos' order (xy, yz, xz). This
+# library's umat_ (fortran/umat_kratos.f90) swaps 13/23 around the same kernel; the archive
+# member with the standard umat_ is not pulled in (link_with, not link_whole).
+shared_library('hmicro_kratos',
+  'fortran/umat_kratos.f90',
+  fortran_args: core_fflags,
+  link_with: hm_core_lib,
   link_language: 'fortran',
   name_prefix: 'lib',
   install: true,

@@ -80,16 +80,25 @@ contains
   !> Step 5: a recoverable failure asks for a cutback (PNEWDT in (0, 1), never raised);
   !> a fatal one prints a clear message on standard error and asks for a drastic cutback, so
   !> that the host stops the analysis at its minimum time increment.
+  !> A host that passes no PNEWDT (a NULL pointer: Kratos GeoMechanics) cannot be asked for a
+  !> cutback: every failure, recoverable or fatal, is then reported by the message alone, and
+  !> the host sees a refused increment (STRESS and STATEV unchanged) as a step that does not
+  !> converge. NOEL and NPT may be absent too (printed as 0).
   subroutine umat_report(status, info, props, cmname, noel, npt, pnewdt)
     integer, intent(in) :: status          !! HM_ERR_* code from umat_core
     real(wp), intent(in) :: info(4)        !! its details
     real(wp), intent(in) :: props(:)       !! PROPS
-    character(len=*), intent(in) :: cmname !! material name
-    integer, intent(in) :: noel, npt       !! element and integration point
-    real(wp), intent(inout) :: pnewdt      !! time step ratio requested
+    character(len=*), intent(in) :: cmname !! material name (read up to 80 characters)
+    integer, intent(in), optional :: noel, npt   !! element and integration point
+    real(wp), intent(inout), optional :: pnewdt  !! time step ratio requested (1)
     real(wp) :: factor
     character(len=HM_MSG_LEN) :: msg
+    integer :: el, pt
 
+    el = 0
+    pt = 0
+    if (present(noel)) el = noel
+    if (present(npt)) pt = npt
     if (hm_status_recoverable(status)) then
       factor = 0.5_wp
       if (status == HM_ERR_NONFINITE_STRAIN) factor = 0.25_wp
@@ -97,26 +106,38 @@ contains
         factor = max(0.1_wp, min(0.5_wp, 0.9_wp*info(2)/info(1)))
     else
       factor = PNEWDT_FATAL
+    end if
+    if (.not. hm_status_recoverable(status) .or. .not. present(pnewdt)) then
       msg = material_message(status, info, props)
-      write (error_unit, '(a,a,a,i0,a,i0,a,a)') 'hmicro UMAT error (material ', &
-        trim(printable_name(cmname)), &
-        ', element ', noel, ', point ', npt, '): ', trim(msg)
+      if (present(pnewdt)) then
+        write (error_unit, '(a,a,a,i0,a,i0,a,a)') 'hmicro UMAT error (material ', &
+          trim(printable_name(cmname)), ', element ', el, ', point ', pt, '): ', trim(msg)
+      else
+        write (error_unit, '(a,a,a,i0,a,i0,a,a,a)') 'hmicro UMAT error (material ', &
+          trim(printable_name(cmname)), ', element ', el, ', point ', pt, '): ', trim(msg), &
+          ' [increment refused; the host passed no PNEWDT, so no cutback could be asked]'
+      end if
       flush (error_unit)
     end if
-    if (pnewdt > 0.0_wp .and. pnewdt < 1.0_wp) factor = min(factor, pnewdt)
-    pnewdt = factor
+    if (present(pnewdt)) then
+      if (pnewdt > 0.0_wp .and. pnewdt < 1.0_wp) factor = min(factor, pnewdt)
+      pnewdt = factor
+    end if
   end subroutine umat_report
 
-  !> CMNAME as far as its first NUL or other non-printable character. Hosts that are C or C++
-  !> (OOFEM, in-house codes) pass a NUL-terminated name in a buffer whose tail is whatever was in
-  !> memory; Abaqus and CalculiX pad with blanks. Either way the message shows only the name.
+  !> CMNAME as far as its first NUL or other non-printable character, and never beyond its
+  !> hidden length nor beyond 80 characters (the Abaqus length). Hosts that are C or C++
+  !> (OOFEM, in-house codes) pass a NUL-terminated name in a buffer whose tail is whatever was
+  !> in memory; Abaqus and CalculiX pad with blanks; a host that passes a shorter hidden length
+  !> (or a single character, as Kratos does) is read no further than that length.
   pure function printable_name(cmname) result(name)
     character(len=*), intent(in) :: cmname
-    character(len=len(cmname)) :: name
-    integer :: i, c
+    character(len=80) :: name
+    integer :: i, c, n
 
     name = ' '
-    do i = 1, len(cmname)
+    n = max(0, min(len(cmname), len(name)))
+    do i = 1, n
       c = iachar(cmname(i:i))
       if (c < 32 .or. c > 126) exit
       name(i:i) = cmname(i:i)

@@ -43,7 +43,9 @@ extern "C" {
  * The Abaqus UMAT with C linkage: all arguments by reference as in Fortran, CMNAME a
  * char[80] without the hidden length argument. On a recoverable failure PNEWDT is set in
  * (0, 1); on a fatal one a message goes to stderr and PNEWDT = 1e-6. SSE gets the specific
- * work of the increment. (The Fortran-ABI symbol umat_ is exported too.)
+ * work of the increment. (The Fortran-ABI symbol umat_ is exported too.) Every pointer the
+ * kernel does not need may be NULL (a Kratos-like host), CMNAME, SSE, PNEWDT, NOEL and NPT
+ * included; with PNEWDT NULL every failure is reported by the message alone.
  */
 void hmicro_umat(double *stress, double *statev, double *ddsdde, double *sse, double *spd,
                  double *scd, double *rpl, double *ddsddt, double *drplde, double *drpldt,
@@ -84,6 +86,29 @@ void hmicro_message(int status, const double *info, const double *props, int npr
 
 /* Short name of a status ("OK", "NSTATV", ...) and whether it is recoverable (1) or not. */
 void hmicro_status_name(int status, char *buf, int buflen, int *recoverable);
+
+/*
+ * PLAXIS-format user-defined soil model (UDSM), in the same library (docs/hosts/plaxis.md).
+ * Exported as User_Mod, USER_MOD, user_mod and user_mod_ (and GetParamCount /
+ * GETPARAMCOUNT / getparamcount / getparamcount_, GetStateVarCount / ... alike; also
+ * GetModelCount, GetModelName, GetParamName, GetParamUnit, GetStateVarName, GetStateVarUnit).
+ * PLAXIS conventions: tension positive; order xx, yy, zz, xy, yz, zx; engineering shear;
+ * d is the 6x6 stiffness in Fortran (column) order. imod = 1: H-model, 2: microdirectional;
+ * props are the UMAT's PROPS (props[0] = imod). idtask: 1 initialise stvar0 from sig0,
+ * 2 stresses, 3 tangent, 4 nstat, 5 attributes, 6 elastic tangent. stvar0 and stvar may be NULL
+ * for tasks 4 and 5. iabort = 1 on a fatal error (message on stderr); a refused increment
+ * gives sig = sig0 and stvar = stvar0 with iabort = 0 (the host's step does not converge).
+ */
+void User_Mod(int *idtask, int *imod, int *isundr, int *istep, int *iter, int *iel, int *ipt,
+              double *x, double *y, double *z, double *time0, double *dtime,
+              const double *props, double *sig0, double *swp0, double *stvar0, double *deps,
+              double *d, double *bulkw, double *sig, double *swp, double *stvar, int *ipl,
+              int *nstat, int *nonsym, int *istrsdep, int *itimedep, int *itang, int *iprjdir,
+              int *iprjlen, int *iabort);
+/* Number of parameters of model imod (10 for the H-model, 11 for the microdirectional). */
+void GetParamCount(int *imod, int *nparam);
+/* Number of named state variables (the state header; the per-direction blocks follow). */
+void GetStateVarCount(int *imod, int *nvar);
 
 #ifdef __cplusplus
 }
