@@ -1,0 +1,691 @@
+"""Kratos Multiphysics GeoMechanicsApplication with the hmicro kernel, through its UMAT laws
+(``SmallStrainUMAT2DPlaneStrainLaw``, ``SmallStrainUMAT3DLaw``) or its PLAXIS-format UDSM laws
+(``SmallStrainUDSM2DPlaneStrainLaw``, ``SmallStrainUDSM3DLaw``).
+
+Facts of KratosGeoMechanicsApplication 10.4.4 (pip) that this module respects
+(docs/hosts/kratos.md):
+
+* ``UDSM_NAME`` is the library for both law families; dlopen does not search the working
+  folder, so the path written is absolute. ``IS_FORTRAN_UDSM: true`` (symbols ``umat_``,
+  ``user_mod``; DDSDDE and D read in column order).
+* The UMAT laws pass NTENS = 6 with the shear in Kratos' order xy, yz, xz: the UMAT route uses
+  ``libhmicro_kratos`` (:func:`umat_library`), whose ``umat_`` swaps the last two components
+  around the same kernel. The UDSM route uses ``libhmicro_umat`` (:func:`udsm_library`), whose
+  ``User_Mod`` converts the PLAXIS order xx, yy, zz, xy, yz, zx (the same as Kratos').
+* ``UMAT_PARAMETERS`` is PROPS; ``STATE_VARIABLES`` (zeros, NSTATV long) the initial STATEV
+  of the UMAT laws; ``UDSM_NUMBER`` = PROPS(1) (1: H-model, 2: microdirectional) for the UDSM.
+* The UMAT's first call has STATEV zero and builds the state from the stress the element
+  holds: zero (then P0 of PROPS, isotropic) or the stress of a previous stage (the K0 stage of
+  :func:`footing`, solved with Kratos' own linear elastic law and its K0 procedure).
+* Drained analyses: the ``U_Pw`` solver, quasi-static, WATER_PRESSURE fixed at 0 everywhere,
+  ``IGNORE_UNDRAINED: true``.
+
+:func:`run` solves the stages in a separate Python process (``python -m hmicro.fe.kratos
+CASE_DIR``), records every converged step (nodal displacements and reactions, stresses and
+the state header at every integration point) and returns them as a :class:`KratosResult`.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+__all__ = ["KratosError", "available", "umat_library", "udsm_library", "material_entry",
+           "Mesh", "rectangle", "stage", "write_case", "run", "KratosResult",
+           "single_element", "biaxial", "footing", "mobilised_friction", "bearing_capacity",
+           "ERROR_MARKS"]
+
+ERROR_MARKS = ("hmicro UMAT error", "hmicro UDSM error")
+_INTERFACES = ("umat", "udsm")
+
+
+class KratosError(RuntimeError):
+    """Kratos could not run the case, or the kernel reported an error during the run."""
+
+
+def available() -> str | None:
+    """None if KratosMultiphysics with the GeoMechanicsApplication is installed, else the
+    reason (the distributions are looked up, not imported: Kratos prints banners on import)."""
+    from importlib import metadata
+    try:
+        for dist in ("KratosMultiphysics", "KratosGeoMechanicsApplication",
+                     "KratosStructuralMechanicsApplication", "KratosLinearSolversApplication"):
+            metadata.version(dist)
+    except metadata.PackageNotFoundError as exc:
+        return (f"Kratos is not installed ({exc}): pip install KratosMultiphysics "
+                f"KratosGeoMechanicsApplication KratosStructuralMechanicsApplication "
+                f"KratosLinearSolversApplication")
+    return None
+
+
+def _lib(name: str) -> str:
+    import hmicro
+    here = Path(hmicro.library_path()).parent
+    ext = Path(hmicro.library_path()).suffix
+    p = here / f"{name}{ext}"
+    if not p.is_file():
+        raise FileNotFoundError(f"{p} not found (rebuild hmicro)")
+    return str(p.resolve())
+
+
+def umat_library() -> str:
+    """Absolute path of ``libhmicro_kratos``: the UMAT with Kratos' shear order."""
+    return _lib("libhmicro_kratos")
+
+
+def udsm_library() -> str:
+    """Absolute path of ``libhmicro_umat``: the UDSM (``User_Mod``) and the standard UMAT."""
+    import hmicro
+    return str(Path(hmicro.library_path()).resolve())
+
+
+# ----------------------------------------------------------------------------- materials --
+def material_entry(material, interface: str = "umat", model_part: str = "PorousDomain.Soil",
+                   properties_id: int = 1, density: float = 0.0, k0: float | None = None,
+                   library: str | None = None) -> dict:
+    """One entry of ``MaterialParameters.json`` for ``material`` (HModel or MicroDirectional).
+
+    Parameters
+    ----------
+    interface : {"umat", "udsm"}
+        Kratos' UMAT law (``libhmicro_kratos``) or its PLAXIS-format UDSM law
+        (``libhmicro_umat``).
+    density : float
+        Dry density of the soil (kg/m3), for gravity (DENSITY_SOLID with POROSITY 0: the
+        drained unit weight is density * g).
+    k0 : float, optional
+        K0_NC for Kratos' K0 procedure (only read by a stage that applies it).
+    library : str, optional
+        The shared library (default: :func:`umat_library` or :func:`udsm_library`).
+    """
+    if interface not in _INTERFACES:
+        raise ValueError(f"interface must be one of {_INTERFACES}, not {interface!r}")
+    dim2 = material.two_dimensional
+    props = [float(x) for x in material.props]
+    var = {
+        "IGNORE_UNDRAINED": True,
+        "BIOT_COEFFICIENT": 1.0,
+        "DENSITY_SOLID": float(density),
+        "DENSITY_WATER": 1000.0,
+        "POROSITY": 0.0,
+        "BULK_MODULUS_SOLID": 1.0e12,
+        "BULK_MODULUS_FLUID": 2.0e9,
+        "PERMEABILITY_XX": 1.0e-12,
+        "PERMEABILITY_YY": 1.0e-12,
+        "PERMEABILITY_XY": 0.0,
+        "DYNAMIC_VISCOSITY": 1.0e-3,
+        "RETENTION_LAW": "SaturatedLaw",
+        "SATURATED_SATURATION": 1.0,
+        "RESIDUAL_SATURATION": 0.0,
+        "UMAT_PARAMETERS": props,
+        "IS_FORTRAN_UDSM": True,
+    }
+    if not dim2:
+        var.update(PERMEABILITY_ZZ=1.0e-12, PERMEABILITY_YZ=0.0, PERMEABILITY_ZX=0.0)
+    else:
+        var["THICKNESS"] = 1.0
+    if interface == "umat":
+        law = "SmallStrainUMAT2DPlaneStrainLaw" if dim2 else "SmallStrainUMAT3DLaw"
+        var["UDSM_NAME"] = library or umat_library()
+        var["STATE_VARIABLES"] = [0.0]*material.nstatv
+    else:
+        law = "SmallStrainUDSM2DPlaneStrainLaw" if dim2 else "SmallStrainUDSM3DLaw"
+        var["UDSM_NAME"] = library or udsm_library()
+        var["UDSM_NUMBER"] = int(material.model)
+    if k0 is not None:
+        var["K0_MAIN_DIRECTION"] = 1
+        var["K0_NC"] = float(k0)
+    return {"model_part_name": model_part, "properties_id": properties_id,
+            "Material": {"constitutive_law": {"name": law}, "Variables": var}, "Tables": {}}
+
+
+def elastic_entry(young: float, poisson: float, model_part: str, properties_id: int,
+                  density: float = 0.0, k0: float | None = None, two_d: bool = True) -> dict:
+    """A Kratos linear elastic soil (GeoLinearElasticPlaneStrain2DLaw), e.g. for a K0 stage
+    or a footing plate."""
+    var = {
+        "IGNORE_UNDRAINED": True, "BIOT_COEFFICIENT": 1.0, "DENSITY_SOLID": float(density),
+        "DENSITY_WATER": 1000.0, "POROSITY": 0.0, "BULK_MODULUS_SOLID": 1.0e12,
+        "BULK_MODULUS_FLUID": 2.0e9, "PERMEABILITY_XX": 1.0e-12, "PERMEABILITY_YY": 1.0e-12,
+        "PERMEABILITY_XY": 0.0, "DYNAMIC_VISCOSITY": 1.0e-3, "RETENTION_LAW": "SaturatedLaw",
+        "SATURATED_SATURATION": 1.0, "RESIDUAL_SATURATION": 0.0,
+        "YOUNG_MODULUS": float(young), "POISSON_RATIO": float(poisson), "THICKNESS": 1.0,
+    }
+    if k0 is not None:
+        var["K0_MAIN_DIRECTION"] = 1
+        var["K0_NC"] = float(k0)
+    law = "GeoLinearElasticPlaneStrain2DLaw" if two_d else "GeoIncrementalLinearElastic3DLaw"
+    return {"model_part_name": model_part, "properties_id": properties_id,
+            "Material": {"constitutive_law": {"name": law}, "Variables": var}, "Tables": {}}
+
+
+# ---------------------------------------------------------------------------------- mesh --
+@dataclass
+class Mesh:
+    """Nodes, elements (one Kratos element name per mesh) and named node and element sets.
+
+    ``nodes`` is (n, 3); ``elements`` is (m, k) of 1-based node ids in Kratos' order;
+    ``properties`` (m,) the property id of each element; ``node_sets`` / ``element_sets``
+    map a sub-model-part name to 1-based ids.
+    """
+
+    nodes: np.ndarray
+    elements: np.ndarray
+    element_name: str
+    properties: np.ndarray
+    node_sets: dict[str, np.ndarray] = field(default_factory=dict)
+    element_sets: dict[str, np.ndarray] = field(default_factory=dict)
+    conditions: dict[str, np.ndarray] = field(default_factory=dict)
+    condition_name: str = "UPwFaceLoadCondition2D2N"
+
+    def mdpa(self, tables: dict[int, tuple[str, np.ndarray]] | None = None,
+             set_tables: dict[str, list[int]] | None = None) -> str:
+        """The mesh as a Kratos .mdpa text; ``tables`` {id: (variable, [[t, v], ...])}."""
+        out = []
+        for pid in sorted(set(int(p) for p in self.properties)):
+            out += [f"Begin Properties {pid}", "End Properties"]
+        for tid, (var, rows) in (tables or {}).items():
+            out.append(f"Begin Table {tid} TIME {var}")
+            out += [f"  {t:.17g} {v:.17g}" for t, v in rows]
+            out.append("End Table")
+        out.append("Begin Nodes")
+        out += [f"  {i + 1} {x:.17g} {y:.17g} {z:.17g}" for i, (x, y, z) in enumerate(self.nodes)]
+        out.append("End Nodes")
+        out.append(f"Begin Elements {self.element_name}")
+        out += [f"  {i + 1} {int(p)} " + " ".join(str(int(n)) for n in e)
+                for i, (e, p) in enumerate(zip(self.elements, self.properties))]
+        out.append("End Elements")
+        cond_ids, k = {}, 0
+        if self.conditions:
+            out.append(f"Begin Conditions {self.condition_name}")
+            for name, segs in self.conditions.items():
+                cond_ids[name] = []
+                for seg in segs:
+                    k += 1
+                    cond_ids[name].append(k)
+                    out.append(f"  {k} {int(self.properties[0])} " +
+                               " ".join(str(int(n)) for n in seg))
+            out.append("End Conditions")
+        names = sorted(set(self.node_sets) | set(self.element_sets))
+        for name in names:
+            out.append(f"Begin SubModelPart {name}")
+            out.append("  Begin SubModelPartTables")
+            out += [f"    {t}" for t in (set_tables or {}).get(name, [])]
+            out.append("  End SubModelPartTables")
+            nodes = self.node_sets.get(name)
+            els = self.element_sets.get(name)
+            if nodes is None and els is not None:
+                nodes = np.unique(self.elements[np.asarray(els) - 1])
+            out.append("  Begin SubModelPartNodes")
+            out += [f"    {int(n)}" for n in (nodes if nodes is not None else [])]
+            out.append("  End SubModelPartNodes")
+            out.append("  Begin SubModelPartElements")
+            out += [f"    {int(e)}" for e in (els if els is not None else [])]
+            out.append("  End SubModelPartElements")
+            if name in cond_ids:
+                out.append("  Begin SubModelPartConditions")
+                out += [f"    {c}" for c in cond_ids[name]]
+                out.append("  End SubModelPartConditions")
+            out.append("End SubModelPart")
+        return "\n".join(out) + "\n"
+
+
+def rectangle(width: float, height: float, nx: int, ny: int, x0: float = 0.0,
+              y0: float = 0.0, xs: Sequence[float] | None = None,
+              ys: Sequence[float] | None = None) -> Mesh:
+    """A structured mesh of 4-node plane-strain U-Pw quadrilaterals
+    (``UPwSmallStrainElement2D4N``) over [x0, x0+width] x [y0, y0+height], or over the grid
+    lines ``xs`` x ``ys`` when given. Node sets: ``left``, ``right``, ``bottom``, ``top``,
+    ``all_nodes``; element set ``Soil``."""
+    xs = np.asarray(xs, float) if xs is not None else x0 + np.linspace(0.0, width, nx + 1)
+    ys = np.asarray(ys, float) if ys is not None else y0 + np.linspace(0.0, height, ny + 1)
+    nx, ny = len(xs) - 1, len(ys) - 1
+    X, Y = np.meshgrid(xs, ys, indexing="xy")
+    nodes = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+
+    def nid(i, j):
+        return j*(nx + 1) + i + 1
+
+    els = np.array([[nid(i, j), nid(i + 1, j), nid(i + 1, j + 1), nid(i, j + 1)]
+                    for j in range(ny) for i in range(nx)])
+    ids = np.arange(1, len(nodes) + 1)
+    tol = 1e-9*max(xs[-1] - xs[0], ys[-1] - ys[0])
+    sets = {
+        "left": ids[np.abs(nodes[:, 0] - xs[0]) < tol],
+        "right": ids[np.abs(nodes[:, 0] - xs[-1]) < tol],
+        "bottom": ids[np.abs(nodes[:, 1] - ys[0]) < tol],
+        "top": ids[np.abs(nodes[:, 1] - ys[-1]) < tol],
+        "all_nodes": ids,
+    }
+    return Mesh(nodes, els, "UPwSmallStrainElement2D4N", np.ones(len(els), int), sets,
+                {"Soil": np.arange(1, len(els) + 1)})
+
+
+# --------------------------------------------------------------------------------- stages --
+def _constraint(part: str, values, active, tables=(0, 0, 0), fixed=None,
+                variable: str = "DISPLACEMENT") -> dict:
+    return {"python_module": "apply_vector_constraint_table_process",
+            "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+            "process_name": "ApplyVectorConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}", "variable_name": variable,
+                           "active": list(active),
+                           "is_fixed": list(fixed if fixed is not None else active),
+                           "value": [float(v) for v in values], "table": list(tables)}}
+
+
+def _water_fixed(part: str) -> dict:
+    return {"python_module": "apply_scalar_constraint_table_process",
+            "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+            "process_name": "ApplyScalarConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}",
+                           "variable_name": "WATER_PRESSURE", "is_fixed": True,
+                           "fluid_pressure_type": "Uniform", "value": 0.0, "table": 0}}
+
+
+def _gravity(part: str, g: float = 9.81) -> dict:
+    return {"python_module": "apply_vector_constraint_table_process",
+            "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+            "process_name": "ApplyVectorConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}",
+                           "variable_name": "VOLUME_ACCELERATION",
+                           "active": [False, True, False], "value": [0.0, -g, 0.0],
+                           "table": [0, 0, 0]}}
+
+
+def _line_load(part: str, qy: float, table: int = 0) -> dict:
+    return {"python_module": "apply_vector_constraint_table_process",
+            "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+            "process_name": "ApplyVectorConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}", "variable_name": "LINE_LOAD",
+                           "active": [False, True, False], "value": [0.0, float(qy), 0.0],
+                           "table": [0, table, 0]}}
+
+
+def stage(name: str, mdpa: str, materials: str, start: float, end: float, dt: float,
+          constraints: list[dict], loads: list[dict], domain: list[str],
+          processes: list[str], auxiliary: list[dict] | None = None, first: bool = True,
+          max_iterations: int = 15, min_iterations: int = 6, number_cycles: int = 8,
+          tolerance: float = 1e-6, reset_displacements: bool = False, dim: int = 2,
+          strategy: str = "newton_raphson", max_dt_factor: float = 1.0) -> dict:
+    """ProjectParameters of one GeoMechanics stage (U_Pw, quasi-static, Newton-Raphson with
+    Kratos' automatic step cut on non-convergence, residual criterion)."""
+    return {
+        "problem_data": {"problem_name": name, "start_time": float(start), "end_time": float(end),
+                         "echo_level": 0, "parallel_type": "OpenMP", "number_of_threads": 1},
+        "solver_settings": {
+            "solver_type": "U_Pw", "model_part_name": "PorousDomain", "domain_size": dim,
+            "model_import_settings": ({"input_type": "mdpa", "input_filename": mdpa} if first
+                                      else {"input_type": "use_input_model_part"}),
+            "material_import_settings": {"materials_filename": materials},
+            "time_stepping": {"time_step": float(dt), "max_delta_time_factor": max_dt_factor},
+            "buffer_size": 2, "echo_level": 0, "clear_storage": False,
+            "compute_reactions": True, "move_mesh_flag": False,
+            "reform_dofs_at_each_step": False,
+            "block_builder": True, "solution_type": "quasi_static", "scheme_type": "Newmark",
+            "reset_displacements": reset_displacements, "strategy_type": strategy,
+            "convergence_criterion": "residual_criterion",
+            "residual_relative_tolerance": tolerance, "residual_absolute_tolerance": 1e-9,
+            "displacement_relative_tolerance": 1e-6, "displacement_absolute_tolerance": 1e-12,
+            "water_pressure_relative_tolerance": 1e-4, "water_pressure_absolute_tolerance": 1e-9,
+            "min_iterations": min_iterations, "max_iterations": max_iterations,
+            "number_cycles": number_cycles, "reduction_factor": 0.5, "increase_factor": 1.0,
+            "calculate_reactions": True, "rotation_dofs": False,
+            "linear_solver_settings": {"solver_type": "LinearSolversApplication.sparse_lu",
+                                       "scaling": False},
+            "problem_domain_sub_model_part_list": domain,
+            "processes_sub_model_part_list": processes,
+            "body_domain_sub_model_part_list": domain,
+            "newmark_beta": 0.25, "newmark_gamma": 0.5, "newmark_theta": 0.5,
+            "rayleigh_m": 0.0, "rayleigh_k": 0.0,
+        },
+        "output_processes": {},
+        "processes": {"constraints_process_list": constraints, "loads_process_list": loads,
+                      "auxiliary_process_list": auxiliary or []},
+    }
+
+
+def write_case(folder: str | os.PathLike, mesh: Mesh, stages: list[dict],
+               materials: list[list[dict]], tables=None, set_tables=None,
+               record: dict | None = None) -> Path:
+    """Write ``mesh.mdpa``, ``MaterialParameters_stageN.json``, ``ProjectParameters_stageN.json``
+    and ``case.json`` (what :func:`run` records) into ``folder``."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "mesh.mdpa").write_text(mesh.mdpa(tables, set_tables))
+    names = []
+    for k, (st, mats) in enumerate(zip(stages, materials), start=1):
+        mname = f"MaterialParameters_stage{k}.json"
+        st["solver_settings"]["material_import_settings"]["materials_filename"] = mname
+        (folder / mname).write_text(json.dumps({"properties": mats}, indent=2))
+        pname = f"ProjectParameters_stage{k}.json"
+        (folder / pname).write_text(json.dumps(st, indent=2))
+        names.append(pname)
+    (folder / "case.json").write_text(json.dumps({"stages": names, "record": record or {}},
+                                                 indent=2))
+    return folder
+
+
+# ------------------------------------------------------------------------------------ run --
+@dataclass
+class KratosResult:
+    """What :func:`run` recorded at every converged step of every stage.
+
+    Attributes
+    ----------
+    stage : ndarray (nsteps,)
+        Stage number (1-based) of each step.
+    time : ndarray (nsteps,)
+        Kratos time at the end of each step.
+    displacement, reaction : ndarray (nsteps, nnodes, 3)
+        TOTAL_DISPLACEMENT and REACTION of every node.
+    stress : ndarray (nsteps, nelements, ngauss, nstress)
+        CAUCHY_STRESS_VECTOR (tension positive; Kratos' order xx, yy, zz, xy[, yz, xz]).
+    statev : ndarray (nsteps, nelements, ngauss, nhead)
+        The first ``nhead`` state variables at every point (UMAT laws; empty otherwise).
+    strain : ndarray (nsteps, nelements, ngauss, nstress)
+        GREEN_LAGRANGE_STRAIN_VECTOR (small strain) at every point (Kratos' order, engineering shear).
+    iterations : ndarray (nsteps,)
+        Newton iterations of each step.
+    wall : float
+        Wall-clock seconds of the Kratos run (the child process).
+    log : str
+        Kratos' and the kernel's output.
+    """
+
+    stage: np.ndarray
+    time: np.ndarray
+    displacement: np.ndarray
+    reaction: np.ndarray
+    stress: np.ndarray
+    statev: np.ndarray
+    iterations: np.ndarray
+    wall: float
+    log: str
+    nodes: np.ndarray | None = None
+    elements: np.ndarray | None = None
+    strain: np.ndarray | None = None
+
+
+def run(folder: str | os.PathLike, timeout: float = 1800.0, env: dict | None = None,
+        check_messages: bool = True) -> KratosResult:
+    """Run the case written by :func:`write_case` in a separate Python process.
+
+    Raises
+    ------
+    KratosError
+        Kratos failed (its last lines are in the message) or, with ``check_messages``, the
+        kernel printed an error message during the run.
+    """
+    reason = available()
+    if reason:
+        raise KratosError(reason)
+    folder = Path(folder).resolve()
+    e = dict(os.environ)
+    e.setdefault("OMP_NUM_THREADS", "1")
+    if env:
+        e.update(env)
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "hmicro.fe.kratos", str(folder)], cwd=folder,
+                          capture_output=True, text=True, timeout=timeout, env=e)
+    wall = time.perf_counter() - t0
+    log = proc.stdout + proc.stderr
+    (folder / "kratos.log").write_text(log)
+    if proc.returncode != 0 or not (folder / "result.npz").is_file():
+        tail = "\n".join(log.strip().splitlines()[-15:])
+        raise KratosError(f"Kratos failed in {folder} (exit {proc.returncode}):\n{tail}")
+    if check_messages:
+        bad = [ln for ln in log.splitlines() if ln.startswith(ERROR_MARKS)]
+        if bad:
+            raise KratosError(f"the kernel reported {len(bad)} error(s) in {folder}, first: "
+                              f"{bad[0]}")
+    with np.load(folder / "result.npz") as z:
+        return KratosResult(z["stage"], z["time"], z["displacement"], z["reaction"],
+                            z["stress"], z["statev"], z["iterations"], wall, log,
+                            z["nodes"], z["elements"], z["strain"])
+
+
+def _child(folder: str) -> None:
+    """Run the stages of ``folder/case.json`` in this process (``python -m hmicro.fe.kratos``)."""
+    import KratosMultiphysics as KM
+    import KratosMultiphysics.GeoMechanicsApplication as KG  # noqa: F401
+    import KratosMultiphysics.LinearSolversApplication  # noqa: F401
+    from KratosMultiphysics.GeoMechanicsApplication.geomechanics_analysis import (
+        GeoMechanicsAnalysis)
+
+    os.chdir(folder)
+    case = json.loads(Path("case.json").read_text())
+    nhead = int(case["record"].get("statev_head", 0))
+    statev_var = KM.KratosGlobals.GetVariable("STATE_VARIABLES")
+    rec = dict(stage=[], time=[], displacement=[], reaction=[], stress=[], statev=[],
+               iterations=[], strain=[])
+    KM.Logger.GetDefaultOutput().SetSeverity(KM.Logger.Severity.WARNING)
+
+    class Recorder(GeoMechanicsAnalysis):
+        stage_no = 0
+
+        def OutputSolutionStep(self):
+            super().OutputSolutionStep()
+            mp = self._GetSolver().GetComputingModelPart()
+            info = mp.ProcessInfo
+            rec["stage"].append(self.stage_no)
+            rec["time"].append(info[KM.TIME])
+            rec["iterations"].append(info[KM.NL_ITERATION_NUMBER])
+            root = self.model["PorousDomain"]
+            rec["displacement"].append(np.array(
+                [n.GetSolutionStepValue(KG.TOTAL_DISPLACEMENT) for n in root.Nodes]))
+            rec["reaction"].append(np.array(
+                [n.GetSolutionStepValue(KM.REACTION) for n in root.Nodes]))
+            st, sv, ep = [], [], []
+            for el in root.Elements:
+                ep.append([list(v) for v in el.CalculateOnIntegrationPoints(
+                    KM.GREEN_LAGRANGE_STRAIN_VECTOR, info)])
+                st.append([list(v) for v in el.CalculateOnIntegrationPoints(
+                    KM.CAUCHY_STRESS_VECTOR, info)])
+                if nhead:
+                    vals = el.CalculateOnIntegrationPoints(statev_var, info)
+                    sv.append([list(v)[:nhead] if len(v) >= nhead else [np.nan]*nhead
+                               for v in vals])
+            rec["stress"].append(np.array(st))
+            rec["strain"].append(np.array(ep))
+            rec["statev"].append(np.array(sv) if nhead else np.zeros((len(st), 0, 0)))
+
+    model = KM.Model()
+    for k, name in enumerate(case["stages"], start=1):
+        params = KM.Parameters(Path(name).read_text())
+        an = Recorder(model, params)
+        an.stage_no = k
+        an.Run()
+    root = model["PorousDomain"]
+    nodes = np.array([[n.X0, n.Y0, n.Z0] for n in root.Nodes])
+    elements = np.array([[n.Id for n in el.GetNodes()] for el in root.Elements])
+    np.savez("result.npz", nodes=nodes, elements=elements,
+             **{k: np.array(v) for k, v in rec.items()})
+
+
+# ------------------------------------------------------------------- the four problems --
+def _table(rows) -> np.ndarray:
+    return np.asarray(rows, dtype=float)
+
+
+def single_element(material, folder: str | os.PathLike, interface: str = "umat",
+                   oedometric: float = -0.004, shear: float = 0.01, steps: int = 20,
+                   size: float = 1.0) -> dict:
+    """Problem 1: one 4-node element with every displacement prescribed, oedometric
+    compression (eps_yy from 0 to ``oedometric``, eps_xx = 0) in ``steps`` steps, then simple
+    shear (gamma_xy from 0 to ``shear``) in ``steps`` steps. The first call builds the state
+    from P0 (PROPS) since the element starts at zero stress.
+
+    Returns the case description: ``strain`` (2*steps, 4) the total strain after each step
+    (xx, yy, zz, gamma_xy), to replay through :class:`hmicro.MaterialPoint`.
+    """
+    if not material.two_dimensional:
+        raise ValueError("single_element is a plane-strain case: use an HModel")
+    mesh = rectangle(size, size, 1, 1)
+    # every node its own sub-model part, with a table per displacement component
+    tables, set_tables, cons = {}, {}, []
+    t_end = 2.0
+    times = np.linspace(0.0, t_end, 2*steps + 1)
+    eyy = np.where(times <= 1.0, oedometric*times, oedometric)
+    gxy = np.where(times <= 1.0, 0.0, shear*(times - 1.0))
+    for i, (x, y, _) in enumerate(mesh.nodes, start=1):
+        part = f"node{i}"
+        mesh.node_sets[part] = np.array([i])
+        ux = gxy*y
+        uy = eyy*y
+        tables[2*i - 1] = ("DISPLACEMENT_X", np.column_stack([times, ux]))
+        tables[2*i] = ("DISPLACEMENT_Y", np.column_stack([times, uy]))
+        set_tables[part] = [2*i - 1, 2*i]
+        cons.append(_constraint(part, [0, 0, 0], [True, True, True], (2*i - 1, 2*i, 0)))
+    cons.append(_water_fixed("all_nodes"))
+    parts = sorted(mesh.node_sets)
+    st = stage("single_element", "mesh", "", 0.0, t_end, t_end/(2*steps), cons, [],
+               ["Soil"], parts, max_iterations=10, min_iterations=1, number_cycles=1)
+    write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
+               tables, set_tables, record={"statev_head": 7})
+    strain = np.column_stack([np.zeros_like(eyy), eyy, np.zeros_like(eyy), gxy])[1:]
+    return {"strain": strain, "times": times[1:]}
+
+
+def single_element_3d(material, folder: str | os.PathLike, interface: str = "umat",
+                      path: Sequence[tuple[int, Sequence[float]]] = (
+                          (10, (0.0, -0.004, 0.0, 0.0, 0.0, 0.0)),
+                          (10, (0.0, -0.004, 0.0, 0.0, 0.0, 0.008))),
+                      size: float = 1.0) -> dict:
+    """Problem 1 in 3D: one 8-node hexahedron (``UPwSmallStrainElement3D8N``), every
+    displacement prescribed by a homogeneous strain. ``path`` lists (steps, total strain at the
+    end of the leg) with the strain in the UMAT's order 11, 22, 33, 12, 13, 23 (engineering
+    shear); the default is an oedometric compression along y, then a 23 (yz) shear, which
+    Kratos carries in its 5th slot and the UMAT in its 6th: a wrong order would shear the 13
+    plane instead, whose response differs in the anisotropic state the compression left.
+
+    Returns ``strain`` (nsteps, 6), the total strain after each step in the UMAT's order."""
+    if material.two_dimensional:
+        raise ValueError("single_element_3d needs a 3D material (MicroDirectional)")
+    c = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
+                  [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float)*size
+    mesh = Mesh(c, np.array([[1, 2, 3, 4, 5, 6, 7, 8]]), "UPwSmallStrainElement3D8N",
+                np.ones(1, int), {"all_nodes": np.arange(1, 9)}, {"Soil": np.array([1])})
+    times, strains = [0.0], [np.zeros(6)]
+    t = 0.0
+    for steps, target in path:
+        start = strains[-1]
+        for k in range(1, steps + 1):
+            t += 1.0
+            times.append(t)
+            strains.append(start + (np.asarray(target, float) - start)*k/steps)
+    times = np.array(times)
+    strains = np.array(strains)
+    tables, set_tables, cons = {}, {}, []
+    for i, x in enumerate(mesh.nodes, start=1):
+        part = f"node{i}"
+        mesh.node_sets[part] = np.array([i])
+        u = np.zeros((len(times), 3))
+        for k, e in enumerate(strains):
+            eps = np.array([[e[0], e[3]/2, e[4]/2], [e[3]/2, e[1], e[5]/2],
+                            [e[4]/2, e[5]/2, e[2]]])
+            u[k] = eps @ x
+        ids = []
+        for comp, var in enumerate(("DISPLACEMENT_X", "DISPLACEMENT_Y", "DISPLACEMENT_Z")):
+            tid = 3*(i - 1) + comp + 1
+            tables[tid] = (var, np.column_stack([times, u[:, comp]]))
+            ids.append(tid)
+        set_tables[part] = ids
+        cons.append(_constraint(part, [0, 0, 0], [True, True, True], tuple(ids)))
+    cons.append(_water_fixed("all_nodes"))
+    parts = sorted(mesh.node_sets)
+    st = stage("single_element_3d", "mesh", "", 0.0, times[-1], 1.0, cons, [], ["Soil"],
+               parts, max_iterations=10, min_iterations=1, number_cycles=1, dim=3)
+    write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
+               tables, set_tables, record={"statev_head": 0})
+    return {"strain": strains[1:], "times": times[1:]}
+
+#: Kratos' 3D Voigt order (xx, yy, zz, xy, yz, xz) -> the UMAT's (11, 22, 33, 12, 13, 23)
+KRATOS_TO_UMAT = [0, 1, 2, 3, 5, 4]
+
+
+def biaxial(material, folder: str | os.PathLike, p0: float, interface: str = "umat",
+            axial_strain: float = 0.03, steps: int = 60, nx: int = 2, ny: int = 4,
+            width: float = 0.05, height: float = 0.1) -> dict:
+    """Problem 2: a drained biaxial specimen (quarter model on rollers at x = 0 and y = 0):
+    initial isotropic stress -p0 from Kratos' ``apply_initial_uniform_stress_field`` (so the
+    UMAT's first call builds the state from it), the lateral pressure p0 on the right face
+    (LINE_LOAD, balancing the initial stress), and the top pushed down to ``axial_strain``."""
+    mesh = rectangle(width, height, nx, ny)
+    tables = {1: ("DISPLACEMENT_Y", _table([[0.0, 0.0], [1.0, -axial_strain*height]]))}
+    set_tables = {"top": [1]}
+    cons = [_constraint("left", [0, 0, 0], [True, False, False]),
+            _constraint("bottom", [0, 0, 0], [False, True, False]),
+            _constraint("top", [0, 0, 0], [False, True, False], (0, 1, 0)),
+            _water_fixed("all_nodes")]
+    # the lateral pressure as a line load on the right edge (conditions on its segments)
+    loads = [_line_load_x("right_edge", -p0)]
+    initial = {"python_module": "apply_initial_uniform_stress_field",
+               "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+               "process_name": "ApplyInitialUniformStressField",
+               "Parameters": {"model_part_name": "PorousDomain.Soil",
+                              "value": [-p0, -p0, -p0, 0.0]}}
+    st = stage("biaxial", "mesh", "", 0.0, 1.0, 1.0/steps, cons, loads, ["Soil"],
+               ["left", "bottom", "top", "all_nodes", "right_edge"], [initial],
+               max_iterations=25, min_iterations=1)
+    _add_edge(mesh, "right_edge", "right")
+    write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
+               tables, set_tables, record={"statev_head": 7})
+    return {"width": width, "height": height, "p0": p0}
+
+
+def _line_load_x(part: str, qx: float) -> dict:
+    return {"python_module": "apply_vector_constraint_table_process",
+            "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+            "process_name": "ApplyVectorConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}", "variable_name": "LINE_LOAD",
+                           "active": [True, False, False], "value": [float(qx), 0.0, 0.0],
+                           "table": [0, 0, 0]}}
+
+
+def _add_edge(mesh: Mesh, name: str, node_set: str) -> None:
+    """Line-load conditions (UPwFaceLoadCondition2D2N) on the segments of a straight node set,
+    stored on the mesh as ``mesh.conditions[name]``."""
+    ids = mesh.node_sets[node_set]
+    pts = mesh.nodes[ids - 1]
+    axis = 1 if np.ptp(pts[:, 1]) > np.ptp(pts[:, 0]) else 0
+    order = ids[np.argsort(pts[:, axis])]
+    segs = np.column_stack([order[:-1], order[1:]])
+    mesh.conditions[name] = segs
+    mesh.node_sets[name] = order
+
+
+def mobilised_friction(stress: np.ndarray) -> np.ndarray:
+    """Mobilised friction angle (deg) of in-plane stresses (tension positive; xx, yy, zz, xy):
+    arcsin((sigma1 - sigma3)/(sigma1 + sigma3)) with the in-plane principal compressions."""
+    s = -np.asarray(stress, float)
+    c = 0.5*(s[..., 0] + s[..., 1])
+    r = np.sqrt((0.5*(s[..., 0] - s[..., 1]))**2 + s[..., 3]**2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(c > 0, r/c, np.nan)
+    return np.degrees(np.arcsin(np.clip(ratio, 0.0, 1.0)))
+
+
+def bearing_capacity(phi_deg: float, gamma: float, width: float, q0: float) -> dict:
+    """Classical bearing capacity of a rough strip footing on the surface of a cohesionless
+    layer under a surcharge q0: q_ult = q0 N_q + 0.5 gamma B N_gamma, with Prandtl-Reissner's
+    N_q = exp(pi tan phi) tan^2(45 + phi/2) and N_gamma = 2 (N_q + 1) tan phi (Vesic) and
+    1.5 (N_q - 1) tan phi (Brinch Hansen)."""
+    t = math.tan(math.radians(phi_deg))
+    nq = math.exp(math.pi*t)*math.tan(math.radians(45.0 + 0.5*phi_deg))**2
+    ng_vesic = 2.0*(nq + 1.0)*t
+    ng_hansen = 1.5*(nq - 1.0)*t
+    return {"phi": phi_deg, "Nq": nq, "Ngamma_vesic": ng_vesic, "Ngamma_hansen": ng_hansen,
+            "q_vesic": q0*nq + 0.5*gamma*width*ng_vesic,
+            "q_hansen": q0*nq + 0.5*gamma*width*ng_hansen}
+
+
+if __name__ == "__main__":
+    _child(sys.argv[1])
