@@ -18,7 +18,9 @@ Facts of KratosGeoMechanicsApplication 10.4.4 (pip) that this module respects
   holds: zero (then P0 of PROPS, isotropic) or the stress of a previous stage (the K0 stage of
   :func:`footing`, solved with Kratos' own linear elastic law and its K0 procedure).
 * Drained analyses: the ``U_Pw`` solver, quasi-static, WATER_PRESSURE fixed at 0 everywhere,
-  ``IGNORE_UNDRAINED: true``.
+  ``GEO_DRAINAGE_TYPE: "CONSTANT_PW_FIELD"`` (10.4.4 translates the older
+  ``IGNORE_UNDRAINED: true`` to it, and refuses both in one property set, which staged runs
+  produce).
 
 :func:`run` solves the stages in a separate Python process (``python -m hmicro.fe.kratos
 CASE_DIR``), records every converged step (nodal displacements and reactions, stresses and
@@ -40,7 +42,7 @@ import numpy as np
 
 __all__ = ["KratosError", "available", "umat_library", "udsm_library", "material_entry",
            "Mesh", "rectangle", "stage", "write_case", "run", "KratosResult",
-           "single_element", "biaxial", "footing", "mobilised_friction", "bearing_capacity",
+           "single_element", "single_element_3d", "biaxial", "footing", "footing_curve", "mobilised_friction", "bearing_capacity",
            "ERROR_MARKS"]
 
 ERROR_MARKS = ("hmicro UMAT error", "hmicro UDSM error")
@@ -111,7 +113,7 @@ def material_entry(material, interface: str = "umat", model_part: str = "PorousD
     dim2 = material.two_dimensional
     props = [float(x) for x in material.props]
     var = {
-        "IGNORE_UNDRAINED": True,
+        "GEO_DRAINAGE_TYPE": "CONSTANT_PW_FIELD",
         "BIOT_COEFFICIENT": 1.0,
         "DENSITY_SOLID": float(density),
         "DENSITY_WATER": 1000.0,
@@ -152,7 +154,7 @@ def elastic_entry(young: float, poisson: float, model_part: str, properties_id: 
     """A Kratos linear elastic soil (GeoLinearElasticPlaneStrain2DLaw), e.g. for a K0 stage
     or a footing plate."""
     var = {
-        "IGNORE_UNDRAINED": True, "BIOT_COEFFICIENT": 1.0, "DENSITY_SOLID": float(density),
+        "GEO_DRAINAGE_TYPE": "CONSTANT_PW_FIELD", "BIOT_COEFFICIENT": 1.0, "DENSITY_SOLID": float(density),
         "DENSITY_WATER": 1000.0, "POROSITY": 0.0, "BULK_MODULUS_SOLID": 1.0e12,
         "BULK_MODULUS_FLUID": 2.0e9, "PERMEABILITY_XX": 1.0e-12, "PERMEABILITY_YY": 1.0e-12,
         "PERMEABILITY_XY": 0.0, "DYNAMIC_VISCOSITY": 1.0e-3, "RETENTION_LAW": "SaturatedLaw",
@@ -650,16 +652,97 @@ def _line_load_x(part: str, qx: float) -> dict:
                            "table": [0, 0, 0]}}
 
 
-def _add_edge(mesh: Mesh, name: str, node_set: str) -> None:
+def _add_edge(mesh: Mesh, name: str, node_set: str, reverse: bool = False) -> None:
     """Line-load conditions (UPwFaceLoadCondition2D2N) on the segments of a straight node set,
-    stored on the mesh as ``mesh.conditions[name]``."""
+    stored on the mesh as ``mesh.conditions[name]``; the segments run counter-clockwise
+    around the domain as the element faces do (``reverse`` for the top and left edges)."""
     ids = mesh.node_sets[node_set]
     pts = mesh.nodes[ids - 1]
     axis = 1 if np.ptp(pts[:, 1]) > np.ptp(pts[:, 0]) else 0
     order = ids[np.argsort(pts[:, axis])]
+    if reverse:
+        order = order[::-1]
     segs = np.column_stack([order[:-1], order[1:]])
     mesh.conditions[name] = segs
     mesh.node_sets[name] = order
+
+
+def footing(material, folder: str | os.PathLike, interface: str = "umat", b: float = 1.0,
+            width: float = 6.0, depth: float = 4.0, q0: float = 20e3,
+            density: float = 1800.0, k0: float = 0.98, settlement: float = 0.15,
+            steps: int = 60, xs: Sequence[float] | None = None,
+            ys: Sequence[float] | None = None, k0_young: float = 50e6) -> dict:
+    """Problems 3 and 4: a rigid, rough strip footing of half-width ``b`` (B = 2b) on a drained
+    layer of ``material`` (half model, symmetry at x = 0; rollers on the far side, fixed base).
+
+    Stage 1 (K0 procedure): Kratos' linear elastic law under gravity (``density``) and the
+    surcharge ``q0`` on the whole surface, then Kratos' ``ApplyK0ProcedureProcess`` sets
+    sigma_xx = sigma_zz = k0 sigma_yy. Stage 2: the material (UMAT or UDSM law) takes over;
+    its first call builds the contact state from the stage-1 stress, point by point; the
+    surcharge stays on x > b and the footing nodes (x <= b, top) are pushed down to
+    ``settlement`` with u_x = 0 (rough), in ``steps`` steps. The load is the vertical reaction
+    of the footing nodes.
+
+    The default mesh is 9 x 7 quadrilaterals (63 elements, 252 integration points), graded
+    towards the footing edge. Returns the case description (``b``, ``q0``, ``gamma``...).
+    """
+    if not material.two_dimensional:
+        raise ValueError("footing is a plane-strain case: use an HModel")
+    xs = np.asarray(xs if xs is not None else
+                    [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.75, 2.5, 4.0, 6.0], float)*width/6.0
+    ys = np.asarray(ys if ys is not None else
+                    [-4.0, -3.0, -2.0, -1.4, -0.9, -0.5, -0.2, 0.0], float)*depth/4.0
+    if not np.any(np.isclose(xs, b)):
+        raise ValueError("the grid lines xs must include the footing edge x = b")
+    mesh = rectangle(width, depth, 0, 0, xs=xs, ys=ys)
+    top = mesh.node_sets["top"]
+    xt = mesh.nodes[top - 1, 0]
+    mesh.node_sets["footing"] = top[xt <= b + 1e-9]
+    mesh.node_sets["surface_out"] = top[xt >= b - 1e-9]
+    _add_edge(mesh, "surface_all", "top", reverse=True)
+    _add_edge(mesh, "surface_load", "surface_out", reverse=True)
+    g = 9.81
+    gamma = density*g
+    t2 = 1.0
+    tables = {1: ("DISPLACEMENT_Y", _table([[0.0, 0.0], [t2, -settlement]]))}
+    set_tables = {"footing": [1]}
+    parts = ["left", "right", "bottom", "all_nodes", "footing", "surface_all", "surface_load"]
+    base = [_constraint("left", [0, 0, 0], [True, False, False]),
+            _constraint("right", [0, 0, 0], [True, False, False]),
+            _constraint("bottom", [0, 0, 0], [True, True, False]),
+            _water_fixed("all_nodes")]
+    k0proc = {"python_module": "apply_k0_procedure_process",
+              "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
+              "process_name": "ApplyK0ProcedureProcess",
+              "Parameters": {"model_part_name": "PorousDomain.Soil",
+                             "variable_name": "CAUCHY_STRESS_TENSOR"}}
+    st1 = stage("K0", "mesh", "", -1.0, 0.0, 1.0, base,
+                [_gravity("Soil", g), _line_load("surface_all", -q0)], ["Soil"], parts,
+                [k0proc], max_iterations=15, min_iterations=1, strategy="linear",
+                reset_displacements=True)
+    st2 = stage("footing", "mesh", "", 0.0, t2, t2/steps,
+                base + [_constraint("footing", [0, 0, 0], [True, True, False], (0, 1, 0))],
+                [_gravity("Soil", g), _line_load("surface_load", -q0)], ["Soil"], parts,
+                first=False, max_iterations=30, min_iterations=1, number_cycles=10,
+                tolerance=1e-6, reset_displacements=True)
+    m1 = [elastic_entry(k0_young, 0.3, "PorousDomain.Soil", 1, density, k0)]
+    m2 = [material_entry(material, interface, "PorousDomain.Soil", 1, density, k0)]
+    write_case(folder, mesh, [st1, st2], [m1, m2], tables, set_tables,
+               record={"statev_head": 7})
+    return {"b": b, "B": 2*b, "q0": q0, "gamma": gamma, "k0": k0, "settlement": settlement,
+            "steps": steps, "width": width, "depth": depth,
+            "elements": len(mesh.elements), "points": 4*len(mesh.elements)}
+
+
+def footing_curve(result: KratosResult, case: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(settlement, mean footing pressure) of the loading stage, from the vertical reactions
+    of the footing nodes (half model: pressure = reaction / b)."""
+    nodes = result.nodes
+    foot = np.where((np.abs(nodes[:, 1]) < 1e-9) & (nodes[:, 0] <= case["b"] + 1e-9))[0]
+    m = result.stage == 2
+    load = result.reaction[m][:, foot, 1].sum(axis=1)
+    s = -result.displacement[m][:, foot[0], 1]
+    return np.r_[0.0, s], np.r_[np.nan, load/case["b"]]
 
 
 def mobilised_friction(stress: np.ndarray) -> np.ndarray:
