@@ -692,8 +692,11 @@ contains
       f2 = v*s2/(2.0_wp*l2)
       n1 = c*n2 + s*f2      ! inverse of N2 = N1 c + T1 s, F2 = N1 s - T1 c
       t = s*n2 - c*f2
-      conv = abs((p%d0 - n1/p%kn) - d1) <= 1.0e-16_wp*p%d0 .and. &
-             abs((p%d0 - n2/p%kn) - d2) <= 1.0e-16_wp*p%d0
+      ! settled to round-off: a tolerance below one ulp of d0 (1e-16 d0 before) let the
+      ! fixed point alternate between neighbouring doubles and refused about 1 % of
+      ! admissible initial stresses as "not settled"
+      conv = abs((p%d0 - n1/p%kn) - d1) <= 4.0_wp*epsilon(1.0_wp)*p%d0 .and. &
+             abs((p%d0 - n2/p%kn) - d2) <= 4.0_wp*epsilon(1.0_wp)*p%d0
       if (conv) exit
       d1 = p%d0 - n1/p%kn
       d2 = p%d0 - n2/p%kn
