@@ -46,5 +46,10 @@ if [ "$extras" = test ]; then
   # CPython 3.11 on manylinux x86_64), so it must be asked for with --pre.
   .venv/bin/python -m pip install -q --pre "oofem>=2.6.0.dev1" ||
     echo "setup: no oofem wheel for this Python/platform; the OOFEM tests will be skipped" >&2
+  # Kratos Multiphysics with its GeoMechanicsApplication for tests/test_kratos.py (wheels
+  # 10.4.4 on PyPI, about 275 MB): the UMAT and the PLAXIS-format UDSM in a geotechnical code.
+  .venv/bin/python -m pip install -q KratosMultiphysics KratosGeoMechanicsApplication \
+      KratosStructuralMechanicsApplication KratosLinearSolversApplication ||
+    echo "setup: no Kratos wheels for this Python/platform; the Kratos tests will be skipped" >&2
 fi
 echo "setup: hmicro installed in $(pwd)/.venv" >&2

@@ -42,7 +42,8 @@ import numpy as np
 
 __all__ = ["KratosError", "available", "umat_library", "udsm_library", "material_entry",
            "Mesh", "rectangle", "stage", "write_case", "run", "KratosResult",
-           "single_element", "single_element_3d", "biaxial", "footing", "footing_curve", "mobilised_friction", "bearing_capacity",
+           "single_element", "single_element_3d", "biaxial", "footing", "footing_curve",
+           "run_footing", "plot_footing", "peak_friction_angle", "mobilised_friction", "bearing_capacity",
            "ERROR_MARKS"]
 
 ERROR_MARKS = ("hmicro UMAT error", "hmicro UDSM error")
@@ -397,7 +398,9 @@ class KratosResult:
     iterations : ndarray (nsteps,)
         Newton iterations of each step.
     wall : float
-        Wall-clock seconds of the Kratos run (the child process).
+        Wall-clock seconds of the Kratos run (the child process, Kratos' import included).
+    stage_seconds : ndarray (nstages,)
+        Wall-clock seconds of each stage (set-up and solution, without the import).
     log : str
         Kratos' and the kernel's output.
     """
@@ -414,6 +417,7 @@ class KratosResult:
     nodes: np.ndarray | None = None
     elements: np.ndarray | None = None
     strain: np.ndarray | None = None
+    stage_seconds: np.ndarray | None = None
 
 
 def run(folder: str | os.PathLike, timeout: float = 1800.0, env: dict | None = None,
@@ -451,7 +455,7 @@ def run(folder: str | os.PathLike, timeout: float = 1800.0, env: dict | None = N
     with np.load(folder / "result.npz") as z:
         return KratosResult(z["stage"], z["time"], z["displacement"], z["reaction"],
                             z["stress"], z["statev"], z["iterations"], wall, log,
-                            z["nodes"], z["elements"], z["strain"])
+                            z["nodes"], z["elements"], z["strain"], z["stage_seconds"])
 
 
 def _child(folder: str) -> None:
@@ -500,15 +504,18 @@ def _child(folder: str) -> None:
             rec["statev"].append(np.array(sv) if nhead else np.zeros((len(st), 0, 0)))
 
     model = KM.Model()
+    seconds = []
     for k, name in enumerate(case["stages"], start=1):
         params = KM.Parameters(Path(name).read_text())
+        t0 = time.perf_counter()
         an = Recorder(model, params)
         an.stage_no = k
         an.Run()
+        seconds.append(time.perf_counter() - t0)
     root = model["PorousDomain"]
     nodes = np.array([[n.X0, n.Y0, n.Z0] for n in root.Nodes])
     elements = np.array([[n.Id for n in el.GetNodes()] for el in root.Elements])
-    np.savez("result.npz", nodes=nodes, elements=elements,
+    np.savez("result.npz", nodes=nodes, elements=elements, stage_seconds=np.array(seconds),
              **{k: np.array(v) for k, v in rec.items()})
 
 
@@ -615,29 +622,37 @@ KRATOS_TO_UMAT = [0, 1, 2, 3, 5, 4]
 
 def biaxial(material, folder: str | os.PathLike, p0: float, interface: str = "umat",
             axial_strain: float = 0.03, steps: int = 60, nx: int = 2, ny: int = 4,
-            width: float = 0.05, height: float = 0.1) -> dict:
+            width: float = 0.05, height: float = 0.1, axial_stress: float | None = None,
+            number_cycles: int = 8) -> dict:
     """Problem 2: a drained biaxial specimen (quarter model on rollers at x = 0 and y = 0):
     initial isotropic stress -p0 from Kratos' ``apply_initial_uniform_stress_field`` (so the
     UMAT's first call builds the state from it), the lateral pressure p0 on the right face
-    (LINE_LOAD, balancing the initial stress), and the top pushed down to ``axial_strain``."""
+    (LINE_LOAD, balancing the initial stress), and the top pushed down to ``axial_strain``,
+    or (``axial_stress`` given) loaded by a LINE_LOAD rising from p0 to ``axial_stress``."""
     mesh = rectangle(width, height, nx, ny)
-    tables = {1: ("DISPLACEMENT_Y", _table([[0.0, 0.0], [1.0, -axial_strain*height]]))}
-    set_tables = {"top": [1]}
     cons = [_constraint("left", [0, 0, 0], [True, False, False]),
             _constraint("bottom", [0, 0, 0], [False, True, False]),
-            _constraint("top", [0, 0, 0], [False, True, False], (0, 1, 0)),
             _water_fixed("all_nodes")]
     # the lateral pressure as a line load on the right edge (conditions on its segments)
     loads = [_line_load_x("right_edge", -p0)]
+    if axial_stress is None:
+        tables = {1: ("DISPLACEMENT_Y", _table([[0.0, 0.0], [1.0, -axial_strain*height]]))}
+        set_tables = {"top": [1]}
+        cons.append(_constraint("top", [0, 0, 0], [False, True, False], (0, 1, 0)))
+    else:
+        tables = {1: ("LINE_LOAD_Y", _table([[0.0, -p0], [1.0, -axial_stress]]))}
+        set_tables = {"top_edge": [1]}
+        loads.append(_line_load("top_edge", -p0, table=1))
     initial = {"python_module": "apply_initial_uniform_stress_field",
                "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
                "process_name": "ApplyInitialUniformStressField",
                "Parameters": {"model_part_name": "PorousDomain.Soil",
                               "value": [-p0, -p0, -p0, 0.0]}}
     st = stage("biaxial", "mesh", "", 0.0, 1.0, 1.0/steps, cons, loads, ["Soil"],
-               ["left", "bottom", "top", "all_nodes", "right_edge"], [initial],
-               max_iterations=25, min_iterations=1)
+               ["left", "bottom", "top", "all_nodes", "right_edge", "top_edge"], [initial],
+               max_iterations=25, min_iterations=1, number_cycles=number_cycles)
     _add_edge(mesh, "right_edge", "right")
+    _add_edge(mesh, "top_edge", "top", reverse=True)
     write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
                tables, set_tables, record={"statev_head": 7})
     return {"width": width, "height": height, "p0": p0}
@@ -742,7 +757,7 @@ def footing_curve(result: KratosResult, case: dict) -> tuple[np.ndarray, np.ndar
     m = result.stage == 2
     load = result.reaction[m][:, foot, 1].sum(axis=1)
     s = -result.displacement[m][:, foot[0], 1]
-    return np.r_[0.0, s], np.r_[np.nan, load/case["b"]]
+    return np.r_[0.0, s], np.r_[case["q0"], -load/case["b"]]
 
 
 def mobilised_friction(stress: np.ndarray) -> np.ndarray:
@@ -768,6 +783,145 @@ def bearing_capacity(phi_deg: float, gamma: float, width: float, q0: float) -> d
     return {"phi": phi_deg, "Nq": nq, "Ngamma_vesic": ng_vesic, "Ngamma_hansen": ng_hansen,
             "q_vesic": q0*nq + 0.5*gamma*width*ng_vesic,
             "q_hansen": q0*nq + 0.5*gamma*width*ng_hansen}
+
+
+# ------------------------------------------------------------------------ the footing run --
+def peak_friction_angle(material, p0: float, axial_strain: float = 0.06,
+                        steps: int = 600) -> float:
+    """The model's own peak friction angle (deg) in a drained biaxial test at p0:
+    max over the path of arcsin((sigma1 - sigma2)/(sigma1 + sigma2)) (in-plane stresses)."""
+    from .. import lab
+    r = lab.drained_biaxial(material, p0=p0, axial_strain=axial_strain, steps=steps)
+    s1, s2 = r.data["sigma1"], r.data["sigma2"]
+    return float(np.degrees(np.arcsin(np.max((s1 - s2)/(s1 + s2)))))
+
+
+def _timer_library(folder: Path) -> str:
+    """Compile the timing shim (kratos_umat_timer.c) into folder; needs a C compiler."""
+    import shutil
+    cc = shutil.which("gcc") or shutil.which("cc")
+    if cc is None:
+        raise KratosError("profile=True needs a C compiler (gcc) for the timing shim")
+    src = Path(__file__).with_name("kratos_umat_timer.c")
+    out = folder / "libumat_timer.so"
+    subprocess.run([cc, "-O2", "-shared", "-fPIC", str(src), "-o", str(out), "-ldl"],
+                   check=True, capture_output=True, text=True)
+    return str(out.resolve())
+
+
+def run_footing(output: str | os.PathLike, material=None, interface: str = "umat",
+                steps: int = 40, settlement: float = 0.12, profile: bool = False,
+                plot: bool = True, **options) -> dict:
+    """Problem 3 (or 4 with ``interface="udsm"``): the strip footing of :func:`footing`, run,
+    with the load-settlement curve (``footing_curve.csv``), the figure (``footing.png``:
+    the curve and the deformed mesh with the mobilised-friction field), the limit load
+    beside the classical bearing capacity with the model's own peak friction angle, and
+    (``profile=True``) the share of the run time spent in the UMAT. Returns those figures."""
+    from ..materials import HModel
+    material = material or HModel.paper_table2()
+    out = Path(output)
+    case_dir = out / f"footing_{interface}"
+    case = footing(material, case_dir, interface, steps=steps, settlement=settlement,
+                   **options)
+    env = None
+    if profile:
+        if interface != "umat":
+            raise KratosError("profile=True times the UMAT route (interface='umat')")
+        shim = _timer_library(case_dir)
+        mats = json.loads((case_dir / "MaterialParameters_stage2.json").read_text())
+        mats["properties"][0]["Material"]["Variables"]["UDSM_NAME"] = shim
+        (case_dir / "MaterialParameters_stage2.json").write_text(json.dumps(mats, indent=2))
+        env = {"HMICRO_TIMED_LIBRARY": umat_library(),
+               "HMICRO_TIMER_OUT": str((case_dir / "umat_time.txt").resolve())}
+    res = run(case_dir, env=env)
+    s, q = footing_curve(res, case)
+    np.savetxt(out / f"footing_curve_{interface}.csv", np.column_stack([s, s/case["B"], q]),
+               delimiter=",", header="settlement_m,settlement_over_B,pressure_Pa",
+               comments="# ")
+    ipk = int(np.nanargmax(q))
+    # the friction angle at the initial mean stress a half-width below the footing
+    p_ref = case["q0"] + case["gamma"]*case["b"]
+    phi = peak_friction_angle(material, p_ref)
+    classical = bearing_capacity(phi, case["gamma"], case["B"], case["q0"])
+    summary = {
+        "interface": interface, "elements": case["elements"], "points": case["points"],
+        "steps": int(np.sum(res.stage == 2)), "iterations": int(res.iterations[res.stage == 2].sum()),
+        "q_peak": float(q[ipk]), "s_peak": float(s[ipk]), "q_end": float(q[-1]),
+        "s_end": float(s[-1]), "p_ref": p_ref, "phi_peak": phi,
+        "phi_peak_at_q0": peak_friction_angle(material, case["q0"]),
+        "phi_peak_at_200kPa": peak_friction_angle(material, 200e3),
+        "classical": classical, "wall": res.wall,
+        "stage_seconds": [float(x) for x in res.stage_seconds],
+        "curve": {"settlement": s.tolist(), "pressure": q.tolist()},
+    }
+    if profile:
+        calls, secs = (case_dir / "umat_time.txt").read_text().split()[1::2]
+        summary.update(umat_calls=int(calls), umat_seconds=float(secs),
+                       umat_share_of_stages=float(secs)/float(np.sum(res.stage_seconds)),
+                       umat_share_of_run=float(secs)/res.wall)
+    (out / f"footing_{interface}.json").write_text(json.dumps(summary, indent=2))
+    if plot:
+        plot_footing(res, case, summary, out / f"footing_{interface}.png")
+    return summary
+
+
+def plot_footing(result: KratosResult, case: dict, summary: dict,
+                 path: str | os.PathLike, magnify: float | None = None) -> None:
+    """The load-settlement curve (left) beside the classical bearing capacity, and the mesh
+    deformed at the last step (displacements magnified) coloured by the mobilised friction
+    angle, element average of the integration points (right)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    s, q = np.asarray(summary["curve"]["settlement"]), np.asarray(summary["curve"]["pressure"])
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12.5, 4.8),
+                                 gridspec_kw={"width_ratios": [1.0, 1.45]})
+    ax.plot(s/case["B"]*100.0, q/1e3, "o-", ms=3,
+            label=f"Kratos + hmicro ({summary['interface'].upper()})")
+    c = summary["classical"]
+    ax.axhline(c["q_vesic"]/1e3, color="C3", ls="--",
+               label=(r"$q_0 N_q + \frac{1}{2}\gamma B N_\gamma$ (Vesic), "
+                      rf"$\varphi_{{peak}}$ = {c['phi']:.1f} deg"))
+    ax.axhline(c["q_hansen"]/1e3, color="C2", ls=":",
+               label=r"the same with Brinch Hansen's $N_\gamma$")
+    ax.set_xlabel("settlement / B (%)")
+    ax.set_ylabel("mean footing pressure (kPa)")
+    ax.set_title("Strip footing, H-model (Table 2): load-settlement")
+    ax.set_ylim(0, 1.15*max(np.nanmax(q), c["q_vesic"])/1e3)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+
+    nodes = result.nodes[:, :2]
+    u = result.displacement[-1][:, :2]
+    if magnify is None:
+        magnify = 0.08*case["width"]/max(np.abs(u).max(), 1e-12)
+    xy = nodes + magnify*u
+    with np.errstate(invalid="ignore"):
+        phi_gp = mobilised_friction(result.stress[-1])
+    # an element whose points all carry no compression (open contacts) is grey
+    phi = np.array([np.nanmean(r) if np.any(np.isfinite(r)) else np.nan for r in phi_gp])
+    polys = [xy[np.asarray(e) - 1] for e in result.elements]
+    cmap = matplotlib.colormaps["viridis"].with_extremes(bad="0.8")
+    pc = PolyCollection(polys, array=np.ma.masked_invalid(phi), cmap=cmap, edgecolors="k",
+                        linewidths=0.3)
+    bx.add_collection(pc)
+    bx.plot(nodes[:, 0][nodes[:, 1] > -1e-9], nodes[:, 1][nodes[:, 1] > -1e-9], "k:", lw=0.6)
+    bx.set_xlim(nodes[:, 0].min() - 0.1, nodes[:, 0].max() + 0.1)
+    bx.set_ylim(nodes[:, 1].min() - 0.1, 0.6)
+    bx.set_aspect("equal")
+    yf = -magnify*s[-1]
+    bx.plot([0, case["b"]], [yf + 0.06, yf + 0.06], color="C1", lw=5, solid_capstyle="butt")
+    bx.text(0.5*case["b"], yf + 0.16, "footing (half)", ha="center", fontsize=8)
+    bx.set_xlabel("x (m), symmetry axis at x = 0")
+    bx.set_ylabel("y (m)")
+    bx.set_title(f"deformed mesh (x{magnify:.0f}) at s/B = {100*s[-1]/case['B']:.1f} %")
+    cb = fig.colorbar(pc, ax=bx, shrink=0.85)
+    cb.set_label("mobilised friction angle (deg)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
