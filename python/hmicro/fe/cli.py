@@ -1,4 +1,5 @@
-"""Sub-commands for FE hosts: ``hmicro calculix build`` and ``hmicro layout``."""
+"""Sub-commands for FE hosts: ``hmicro calculix build``, ``hmicro kratos ...`` and
+``hmicro layout``."""
 from __future__ import annotations
 
 import sys
@@ -61,3 +62,5 @@ def add_fe_commands(sub) -> None:
     lay.add_argument("--markdown", action="store_true", help="Markdown tables (for the docs)")
     lay.add_argument("--ndir", type=int, default=90)
     lay.set_defaults(func=_layout)
+    from .kratos import add_command as add_kratos     # hmicro kratos ...
+    add_kratos(sub)

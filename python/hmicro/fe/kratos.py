@@ -43,7 +43,8 @@ import numpy as np
 __all__ = ["KratosError", "available", "umat_library", "udsm_library", "material_entry",
            "Mesh", "rectangle", "stage", "write_case", "run", "KratosResult",
            "single_element", "single_element_3d", "biaxial", "footing", "footing_curve",
-           "run_footing", "plot_footing", "peak_friction_angle", "mobilised_friction", "bearing_capacity",
+           "run_footing", "plot_footing", "peak_friction_angle", "mobilised_friction",
+           "bearing_capacity",
            "ERROR_MARKS"]
 
 ERROR_MARKS = ("hmicro UMAT error", "hmicro UDSM error")
@@ -155,7 +156,8 @@ def elastic_entry(young: float, poisson: float, model_part: str, properties_id: 
     """A Kratos linear elastic soil (GeoLinearElasticPlaneStrain2DLaw), e.g. for a K0 stage
     or a footing plate."""
     var = {
-        "GEO_DRAINAGE_TYPE": "CONSTANT_PW_FIELD", "BIOT_COEFFICIENT": 1.0, "DENSITY_SOLID": float(density),
+        "GEO_DRAINAGE_TYPE": "CONSTANT_PW_FIELD", "BIOT_COEFFICIENT": 1.0,
+        "DENSITY_SOLID": float(density),
         "DENSITY_WATER": 1000.0, "POROSITY": 0.0, "BULK_MODULUS_SOLID": 1.0e12,
         "BULK_MODULUS_FLUID": 2.0e9, "PERMEABILITY_XX": 1.0e-12, "PERMEABILITY_YY": 1.0e-12,
         "PERMEABILITY_XY": 0.0, "DYNAMIC_VISCOSITY": 1.0e-3, "RETENTION_LAW": "SaturatedLaw",
@@ -394,7 +396,8 @@ class KratosResult:
     statev : ndarray (nsteps, nelements, ngauss, nhead)
         The first ``nhead`` state variables at every point (UMAT laws; empty otherwise).
     strain : ndarray (nsteps, nelements, ngauss, nstress)
-        GREEN_LAGRANGE_STRAIN_VECTOR (small strain) at every point (Kratos' order, engineering shear).
+        GREEN_LAGRANGE_STRAIN_VECTOR (the small strain of these elements) at every point
+        (Kratos' order, engineering shear).
     iterations : ndarray (nsteps,)
         Newton iterations of each step.
     wall : float
@@ -742,11 +745,13 @@ def footing(material, folder: str | os.PathLike, interface: str = "umat", b: flo
                 tolerance=1e-6, reset_displacements=True)
     m1 = [elastic_entry(k0_young, 0.3, "PorousDomain.Soil", 1, density, k0)]
     m2 = [material_entry(material, interface, "PorousDomain.Soil", 1, density, k0)]
-    write_case(folder, mesh, [st1, st2], [m1, m2], tables, set_tables,
-               record={"statev_head": 7})
-    return {"b": b, "B": 2*b, "q0": q0, "gamma": gamma, "k0": k0, "settlement": settlement,
-            "steps": steps, "width": width, "depth": depth,
+    case = {"b": b, "B": 2*b, "q0": q0, "gamma": gamma, "k0": k0, "settlement": settlement,
+            "steps": steps, "width": width, "depth": depth, "interface": interface,
+            "props": [float(x) for x in material.props],
             "elements": len(mesh.elements), "points": 4*len(mesh.elements)}
+    write_case(folder, mesh, [st1, st2], [m1, m2], tables, set_tables,
+               record={"statev_head": 7, "footing": case})
+    return case
 
 
 def footing_curve(result: KratosResult, case: dict) -> tuple[np.ndarray, np.ndarray]:
@@ -811,18 +816,41 @@ def _timer_library(folder: Path) -> str:
 
 def run_footing(output: str | os.PathLike, material=None, interface: str = "umat",
                 steps: int = 40, settlement: float = 0.12, profile: bool = False,
-                plot: bool = True, **options) -> dict:
+                plot: bool = True, decks: str | os.PathLike | None = None,
+                **options) -> dict:
     """Problem 3 (or 4 with ``interface="udsm"``): the strip footing of :func:`footing`, run,
     with the load-settlement curve (``footing_curve.csv``), the figure (``footing.png``:
     the curve and the deformed mesh with the mobilised-friction field), the limit load
     beside the classical bearing capacity with the model's own peak friction angle, and
-    (``profile=True``) the share of the run time spent in the UMAT. Returns those figures."""
+    (``profile=True``) the share of the run time spent in the UMAT. Returns those figures.
+    With ``decks`` (a folder written by :func:`write_footing_decks`, e.g. examples/kratos/
+    footing_umat) those decks are run, in a copy under ``output``."""
     from ..materials import HModel
-    material = material or HModel.paper_table2()
     out = Path(output)
+    if decks is not None:
+        interface = json.loads((Path(decks) / "case.json").read_text()
+                               )["record"]["footing"]["interface"]
     case_dir = out / f"footing_{interface}"
-    case = footing(material, case_dir, interface, steps=steps, settlement=settlement,
-                   **options)
+    if decks is not None:
+        # a deck folder as written by write_footing_decks (examples/kratos/footing_*): copied,
+        # and a library path starting with ./ resolved by a link in the copy
+        import shutil
+        shutil.copytree(decks, case_dir, dirs_exist_ok=True)
+        case = json.loads((case_dir / "case.json").read_text())["record"]["footing"]
+        if material is None:
+            kn, kt, phi_g, alpha0, rg, ndir, p0, de_sub, de_max = case["props"][1:10]
+            material = HModel(kn, kt, phi_g, alpha0, rg, int(ndir), p0, de_sub, de_max)
+        mats = json.loads((case_dir / "MaterialParameters_stage2.json").read_text())
+        lib = mats["properties"][0]["Material"]["Variables"]["UDSM_NAME"]
+        if lib.startswith("./"):
+            link = case_dir / lib[2:]
+            if link.is_symlink() or link.exists():
+                link.unlink()
+            link.symlink_to(umat_library() if interface == "umat" else udsm_library())
+    else:
+        material = material or HModel.paper_table2()
+        case = footing(material, case_dir, interface, steps=steps, settlement=settlement,
+                       **options)
     env = None
     if profile:
         if interface != "umat":
@@ -845,7 +873,9 @@ def run_footing(output: str | os.PathLike, material=None, interface: str = "umat
     classical = bearing_capacity(phi, case["gamma"], case["B"], case["q0"])
     summary = {
         "interface": interface, "elements": case["elements"], "points": case["points"],
-        "steps": int(np.sum(res.stage == 2)), "iterations": int(res.iterations[res.stage == 2].sum()),
+        "b": case["b"], "B": case["B"], "q0": case["q0"], "gamma": case["gamma"], "k0": case["k0"],
+        "steps": int(np.sum(res.stage == 2)),
+        "iterations": int(res.iterations[res.stage == 2].sum()),
         "q_peak": float(q[ipk]), "s_peak": float(s[ipk]), "q_end": float(q[-1]),
         "s_end": float(s[-1]), "p_ref": p_ref, "phi_peak": phi,
         "phi_peak_at_q0": peak_friction_angle(material, case["q0"]),
@@ -922,6 +952,98 @@ def plot_footing(result: KratosResult, case: dict, summary: dict,
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+# ----------------------------------------------------------------------- command line --
+def write_footing_decks(folder: str | os.PathLike, interface: str = "umat",
+                        library: str = "./libhmicro_kratos.so", **options) -> dict:
+    """The footing's Kratos input (mesh.mdpa, MaterialParameters_stage1/2.json,
+    ProjectParameters_stage1/2.json, case.json) with ``UDSM_NAME`` = ``library`` as given
+    (a path starting with ./ is resolved by dlopen against the working folder): portable
+    decks, as in examples/kratos/. Returns the case description of :func:`footing`."""
+    from ..materials import HModel
+    case = footing(options.pop("material", None) or HModel.paper_table2(), folder, interface,
+                   **options)
+    path = Path(folder) / "MaterialParameters_stage2.json"
+    mats = json.loads(path.read_text())
+    mats["properties"][0]["Material"]["Variables"]["UDSM_NAME"] = library
+    path.write_text(json.dumps(mats, indent=2))
+    return case
+
+
+def _cli(args) -> int:
+    """``hmicro kratos {footing,single,biaxial,decks}``."""
+    out = Path(args.output)
+    reason = available()
+    if reason and args.action != "decks":
+        print(f"hmicro kratos: {reason}", file=sys.stderr)
+        return 1
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f"hmicro kratos: cannot create the output folder {out}: {exc.strerror}",
+              file=sys.stderr)
+        return 2
+    from ..materials import HModel
+    mat = HModel.paper_table2()
+    try:
+        if args.action == "footing":
+            s = run_footing(out, mat, args.interface, steps=args.steps or 40,
+                            settlement=args.settlement, profile=args.profile)
+            c = s["classical"]
+            print(f"footing ({args.interface}): {s['elements']} elements, {s['steps']} steps, "
+                  f"{s['wall']:.1f} s")
+            print(f"limit load {s['q_peak']/1e3:.0f} kPa at s/B = {100*s['s_peak']/s['B']:.2f} %; "
+                  f"classical with phi_peak = {s['phi_peak']:.1f} deg: "
+                  f"{c['q_hansen']/1e3:.0f} kPa (Brinch Hansen N_gamma), "
+                  f"{c['q_vesic']/1e3:.0f} kPa (Vesic N_gamma)")
+            if args.profile:
+                print(f"UMAT: {s['umat_calls']} calls, {s['umat_seconds']:.2f} s, "
+                      f"{100*s['umat_share_of_stages']:.0f} % of the Kratos stages")
+            print(out / f"footing_{args.interface}.png")
+        elif args.action == "decks":
+            lib = "./libhmicro_kratos.so" if args.interface == "umat" else "./libhmicro_umat.so"
+            write_footing_decks(out, args.interface, lib, steps=args.steps or 40,
+                                settlement=args.settlement)
+            print(out)
+        elif args.action == "single":
+            single_element(mat, out, args.interface, steps=args.steps or 20)
+            r = run(out)
+            print(f"one element ({args.interface}): {len(r.time)} steps; final stress (Pa) "
+                  + " ".join(f"{x:.6g}" for x in r.stress[-1, 0, 0]))
+        elif args.action == "biaxial":
+            case = biaxial(mat, out, mat.p0, args.interface, steps=args.steps or 60)
+            r = run(out)
+            top = np.where(np.abs(r.nodes[:, 1] - case["height"]) < 1e-9)[0]
+            s_ax = -r.reaction[:, top, 1].sum(axis=1)/case["width"]
+            e_ax = -r.displacement[:, top[0], 1]/case["height"]
+            np.savetxt(out / "biaxial_curve.csv", np.column_stack([e_ax, s_ax]), delimiter=",",
+                       header="axial_strain,axial_stress_Pa", comments="# ")
+            print(f"biaxial ({args.interface}): peak axial stress {s_ax.max()/1e3:.1f} kPa "
+                  f"at {100*e_ax[np.argmax(s_ax)]:.2f} %; {out / 'biaxial_curve.csv'}")
+    except KratosError as exc:
+        print(f"hmicro kratos {args.action}: {str(exc).splitlines()[0]} "
+              f"(log: {out}/**/kratos.log)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def add_command(sub) -> None:
+    """Register ``kratos`` on the argparse sub-parsers of the hmicro command line."""
+    k = sub.add_parser("kratos", help="Kratos GeoMechanics with the hmicro UMAT or UDSM")
+    k.add_argument("action", choices=["footing", "single", "biaxial", "decks"],
+                   help="footing: the strip footing (CSV, PNG, limit load); single: one "
+                        "element; biaxial: a drained biaxial specimen; decks: write the "
+                        "footing's Kratos input")
+    k.add_argument("--output", default="kratos", help="output folder (default: kratos)")
+    k.add_argument("--interface", choices=list(_INTERFACES), default="umat",
+                   help="Kratos' UMAT law (default) or its PLAXIS-format UDSM law")
+    k.add_argument("--steps", type=int, default=None, help="loading steps")
+    k.add_argument("--settlement", type=float, default=0.12,
+                   help="footing settlement (m) at the end (default 0.12, 6 %% of B)")
+    k.add_argument("--profile", action="store_true",
+                   help="time the UMAT calls (footing, UMAT; needs gcc)")
+    k.set_defaults(func=_cli)
 
 
 if __name__ == "__main__":
