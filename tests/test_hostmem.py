@@ -112,3 +112,21 @@ def test_udsm_tasks(exe, mat):
         assert abs(sig[4]) > 100.0      # the yz shear answered in the yz slot
     assert out["fatal"] == ["abort", "1", "sig_is_sig0", "1"]
     assert "hmicro UDSM error (IDTask 2" in err and "KN" in err
+
+
+@pytest.mark.parametrize("mat", [HMODEL, MICRO], ids=["hmodel", "microdir"])
+def test_plaxis_names(exe, mat):
+    """PLAXIS' naming routines give the kernel's PROPS names and units as Pascal strings
+    (first byte = length) and write no further than the 255 characters of the buffer."""
+    out, err = run(exe, "names", mat)
+    assert out["models"] == ["2"]
+    assert "hmicro" in " ".join(out["model"][1:])
+    res = subprocess.run([str(exe), "names"], input=f"{len(mat.props)} " +
+                         " ".join(f"{x:.17g}" for x in mat.props) + "\n",
+                         capture_output=True, text=True, timeout=60)
+    params = [ln.split(maxsplit=3)[1:] for ln in res.stdout.splitlines()
+              if ln.startswith("param ")]
+    assert [(int(i), n, u) for i, n, u in params] == [
+        (i, name, unit) for i, (name, unit, _) in enumerate(mat.prop_table(), start=1)]
+    assert out["statevar4"][0] == mat.statev_names[3]
+    assert out["statevar4"][-1] == "1"        # buf[255] untouched

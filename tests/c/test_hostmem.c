@@ -13,6 +13,8 @@
  *             STRESS and STATEV came back bit for bit
  *   pnewdt    the same with a PNEWDT: "pnewdt <value>"
  *   cumat     hmicro_umat with NULL for everything it may be given as NULL, CMNAME included
+ *   names     PLAXIS' GetModelCount, GetModelName, GetParamName, GetParamUnit,
+ *             GetStateVarName (Pascal strings in 255-character buffers)
  *   udsm      User_Mod tasks 4 and 5 with NULL state pointers, then 1, 3, 2 on one increment
  *             with a yz shear; "udsm_stress_diff", "udsm_d_diff" against hmicro_update with
  *             the PLAXIS order (xy, yz, zx) turned into the UMAT's (12, 13, 23)
@@ -37,6 +39,12 @@ void umat_(double *stress, double *statev, double *ddsdde, double *sse, double *
 /* Kratos' spellings (the header declares PLAXIS' GetParamCount, GetStateVarCount) */
 void getparamcount(int *imod, int *nparam);
 void getstatevarcount(int *imod, int *nvar);
+/* PLAXIS' naming routines: a 255-character buffer, first character = length */
+void GetModelCount(int *nmod);
+void GetModelName(int *imod, char *name);
+void GetParamName(int *imod, int *iparam, char *name);
+void GetParamUnit(int *imod, int *iparam, char *unit);
+void GetStateVarName(int *imod, int *ivar, char *name);
 
 static double props[64];
 static int nprops;
@@ -124,6 +132,24 @@ int main(int argc, char **argv) {
                     props, &nprops, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
                     NULL, NULL);
         printf("after_fatal %d\n", !memcmp(s2, stress, sizeof s2));
+    } else if (!strcmp(mode, "names")) {
+        int nmod = 0, imod = (int)props[0];
+        char buf[256];
+        GetModelCount(&nmod);
+        printf("models %d\n", nmod);
+        memset(buf, '#', sizeof buf);
+        GetModelName(&imod, buf);
+        printf("model %d %.*s\n", buf[0], buf[0], buf + 1);
+        for (int i = 1; i <= nprops; i++) {
+            char unit[256];
+            memset(buf, '#', sizeof buf);
+            GetParamName(&imod, &i, buf);
+            GetParamUnit(&imod, &i, unit);
+            printf("param %d %.*s %.*s\n", i, buf[0], buf + 1, unit[0], unit + 1);
+        }
+        int four = 4;
+        GetStateVarName(&imod, &four, buf);
+        printf("statevar4 %.*s last %d\n", buf[0], buf + 1, buf[255] == '#');
     } else if (!strcmp(mode, "udsm")) {
         int imod = (int)props[0], zero_i = 0, one = 1, task, nparam = 0, nvar = 0;
         int ipl = 0, nstat = 0, nonsym = -1, istrsdep = -1, itimedep = -1, itang = -1, iabort = 0;
