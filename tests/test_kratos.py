@@ -18,6 +18,7 @@ where that is an error."""
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,6 +31,8 @@ if _reason is not None and os.environ.get("HMICRO_REQUIRE_KRATOS") == "1":
     raise RuntimeError(f"HMICRO_REQUIRE_KRATOS=1 but {_reason}")
 needs_kratos = pytest.mark.skipif(_reason is not None, reason=str(_reason))
 
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples" / "kratos"
 TABLE2 = hmicro.HModel.paper_table2()
 MICRO = hmicro.MicroDirectional.paper_table1(ndir=73)
 P = K.KRATOS_TO_UMAT
@@ -161,7 +164,9 @@ def test_refusal_under_load_control_is_a_non_converged_step(tmp_path):
 @pytest.fixture(scope="module")
 def footings(tmp_path_factory):
     out = tmp_path_factory.mktemp("footing")
-    umat = K.run_footing(out, interface="umat", plot=True)
+    # the UMAT footing from the decks of examples/kratos (what run_footing.py runs), the UDSM
+    # one from decks written afresh
+    umat = K.run_footing(out, decks=EXAMPLES / "footing_umat", plot=True)
     udsm = K.run_footing(out, interface="udsm", plot=False)
     return out, umat, udsm
 
@@ -207,6 +212,18 @@ def test_footing_udsm_equals_umat(footings):
     np.testing.assert_allclose(np.asarray(udsm["curve"]["settlement"]),
                                np.asarray(umat["curve"]["settlement"]), rtol=0, atol=1e-12)
     np.testing.assert_allclose(qb, qa, rtol=0, atol=1e-5*qa.max())
+
+
+@pytest.mark.parametrize("interface", ["umat", "udsm"])
+def test_example_decks_are_current(tmp_path, interface):
+    """examples/kratos/footing_{umat,udsm} are what `hmicro kratos decks` writes today."""
+    lib = "./libhmicro_kratos.so" if interface == "umat" else "./libhmicro_umat.so"
+    K.write_footing_decks(tmp_path, interface, lib)
+    deck = EXAMPLES / f"footing_{interface}"
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == sorted(p.name for p in deck.iterdir())
+    for name in names:
+        assert (tmp_path / name).read_text() == (deck / name).read_text(), name
 
 
 # ---------------------------------------------------------- the footing's initial stresses --

@@ -687,8 +687,8 @@ def _add_edge(mesh: Mesh, name: str, node_set: str, reverse: bool = False) -> No
 
 def footing(material, folder: str | os.PathLike, interface: str = "umat", b: float = 1.0,
             width: float = 6.0, depth: float = 4.0, q0: float = 20e3,
-            density: float = 1800.0, k0: float = 0.98, settlement: float = 0.15,
-            steps: int = 60, xs: Sequence[float] | None = None,
+            density: float = 1800.0, k0: float = 0.98, settlement: float = 0.12,
+            steps: int = 40, xs: Sequence[float] | None = None,
             ys: Sequence[float] | None = None, k0_young: float = 50e6) -> dict:
     """Problems 3 and 4: a rigid, rough strip footing of half-width ``b`` (B = 2b) on a drained
     layer of ``material`` (half model, symmetry at x = 0; rollers on the far side, fixed base).
