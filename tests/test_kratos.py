@@ -235,3 +235,20 @@ def test_k0_initial_stresses_admissible(k0):
     round-off, about 1 % of such stresses, isotropic ones included, were refused."""
     for sv in np.linspace(15e3, 300e3, 400):
         hmicro.MaterialPoint(TABLE2, stress=[-k0*sv, -sv, -k0*sv, 0.0])
+
+
+def test_plaxis_page_carries_the_kernels_tables():
+    """docs/hosts/plaxis.md embeds the PROPS/STATEV tables `hmicro layout --markdown` prints
+    from the kernel, and the microdirectional PROPS names and units, unchanged."""
+    import contextlib
+    import io
+    from hmicro.cli import main
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        main(["layout", "--markdown"])
+    lay = buf.getvalue()
+    block = lay[lay.index("### PROPS"):lay.index("Units: any consistent")].rstrip()
+    text = (ROOT / "docs" / "hosts" / "plaxis.md").read_text()
+    assert block in text
+    for i, (name, unit, desc) in enumerate(MICRO.prop_table(), start=1):
+        assert f"| {i} | {name} | {unit} | {desc} |" in text
