@@ -217,11 +217,12 @@ contains
     real(wp), intent(out) :: dd(6, 6)    !! tangent (Pa), UMAT order
     integer, intent(out) :: status       !! HM_OK or HM_ERR_*
     real(wp), intent(out) :: info(4)     !! message details
-    real(wp) :: s(6), sv(size(stvar0))
+    real(wp) :: s(6)
+    real(wp), allocatable :: sv(:)   ! the state copy on the heap: stack use independent of NSTATV
     integer :: nsub
 
     s = sig0(PERM)
-    sv = stvar0
+    allocate (sv, source=stvar0)
     call umat_core(s, sv, dd, de, props, 3, 3, nsub, status, info)
   end subroutine tangent
 
