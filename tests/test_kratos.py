@@ -252,3 +252,17 @@ def test_plaxis_page_carries_the_kernels_tables():
     assert block in text
     for i, (name, unit, desc) in enumerate(MICRO.prop_table(), start=1):
         assert f"| {i} | {name} | {unit} | {desc} |" in text
+
+
+def test_cli_decks_and_mistakes(tmp_path, capsys):
+    """`hmicro kratos decks` writes the footing decks; a step count or a settlement out of
+    range is one line on stderr and exit status 2."""
+    from hmicro.cli import main
+    assert main(["kratos", "decks", "--output", str(tmp_path / "d")]) == 0
+    assert (tmp_path / "d" / "ProjectParameters_stage2.json").is_file()
+    capsys.readouterr()
+    assert main(["kratos", "footing", "--steps", "0", "--output", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--steps 0" in err
+    assert main(["kratos", "footing", "--settlement", "-1", "--output", str(tmp_path)]) == 2
+    assert "settlement" in capsys.readouterr().err

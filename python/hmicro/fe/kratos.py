@@ -974,6 +974,14 @@ def write_footing_decks(folder: str | os.PathLike, interface: str = "umat",
 def _cli(args) -> int:
     """``hmicro kratos {footing,single,biaxial,decks}``."""
     out = Path(args.output)
+    if args.steps is not None and not 1 <= args.steps <= 10000:
+        print(f"hmicro kratos: --steps {args.steps} is out of range: give 1 to 10000",
+              file=sys.stderr)
+        return 2
+    if not 0.0 < args.settlement <= 1.0:
+        print(f"hmicro kratos: --settlement {args.settlement} m is out of range: give a "
+              f"settlement in (0, 1] m (the footing is 2 m wide)", file=sys.stderr)
+        return 2
     reason = available()
     if reason and args.action != "decks":
         print(f"hmicro kratos: {reason}", file=sys.stderr)
