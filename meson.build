@@ -92,14 +92,15 @@ kernel_sources = files(
   'fortran/hm_material.f90',
   'fortran/hm_umat.f90',
   'fortran/umat.f90',
-  'fortran/hm_udsm.f90',
   'fortran/hm_capi.f90',
   'fortran/hm_pointdriver.f90',
 )
 pkg_dir = py.get_install_dir() / 'hmicro'
 # Installed too (hmicro/libhmcore.a): `hmicro calculix build` links it into ccx.
+# The PLAXIS-format UDSM entry: in the library, not in the Abaqus single-file source.
+udsm_sources = files('fortran/hm_udsm.f90')
 hm_core_lib = static_library('hmcore',
-  kernel_sources,
+  kernel_sources + udsm_sources,
   pic: true,
   fortran_args: core_fflags,
   install: true,
