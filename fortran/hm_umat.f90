@@ -18,7 +18,7 @@ module hm_umat
 
   real(wp), parameter, public :: PNEWDT_FATAL = 1.0e-6_wp  !! cutback asked for on fatal errors
 
-  public :: umat_core, umat_report
+  public :: umat_core, umat_report, umat_refused_tangent
 
 contains
 
@@ -124,6 +124,28 @@ contains
       pnewdt = factor
     end if
   end subroutine umat_report
+
+  !> DDSDDE for a refused increment when the host cannot be asked for a cutback (no PNEWDT:
+  !> Kratos): the tangent of a zero increment from STRESS and STATEV as they came in, computed
+  !> on copies (they stay unchanged), so that the host's next Newton iteration and its own step
+  !> cut start from the material's stiffness rather than from the identity of umat_core's
+  !> refusal. Left as it is if that fails too.
+  subroutine umat_refused_tangent(stress, statev, ddsdde, props, ndi, nshr)
+    real(wp), intent(in) :: stress(:)       !! STRESS (Pa), as it came in
+    real(wp), intent(in) :: statev(:)       !! STATEV, as it came in
+    real(wp), intent(inout) :: ddsdde(:, :) !! DDSDDE (Pa): the zero-increment tangent
+    real(wp), intent(in) :: props(:)        !! PROPS
+    integer, intent(in) :: ndi, nshr        !! layout
+    real(wp) :: s(size(stress)), de(size(stress)), dd(size(ddsdde, 1), size(ddsdde, 2)), info(4)
+    real(wp), allocatable :: sv(:)          ! state copy on the heap: stack independent of NSTATV
+    integer :: status, nsub
+
+    s = stress
+    de = 0.0_wp
+    allocate (sv, source=statev)
+    call umat_core(s, sv, dd, de, props, ndi, nshr, nsub, status, info)
+    if (status == HM_OK) ddsdde = dd
+  end subroutine umat_refused_tangent
 
   !> CMNAME as far as its first NUL or other non-printable character, and never beyond its
   !> hidden length nor beyond 80 characters (the Abaqus length). Hosts that are C or C++

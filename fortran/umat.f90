@@ -19,7 +19,7 @@ subroutine umat(stress, statev, ddsdde, sse, spd, scd, rpl, ddsddt, drplde, drpl
                 celent, dfgrd0, dfgrd1, noel, npt, layer, kspt, kstep, kinc)
   use hm_kinds, only: wp
   use hm_status, only: HM_OK
-  use hm_umat, only: umat_core, umat_report
+  use hm_umat, only: umat_core, umat_report, umat_refused_tangent
   implicit none
   character(len=*), intent(in) :: cmname                !! material name (hidden length)
   integer, intent(in) :: ndi, nshr, ntens, nstatv, nprops  !! layout and array sizes
@@ -47,8 +47,10 @@ subroutine umat(stress, statev, ddsdde, sse, spd, scd, rpl, ddsddt, drplde, drpl
     if (present(sse)) sse = sse + 0.5_wp*dot_product(old + stress, dstran)
   else
     call umat_report(status, info, props, cmname, noel, npt, pnewdt)
+    if (.not. present(pnewdt)) call umat_refused_tangent(stress, statev, ddsdde, props, ndi, nshr)
   end if
 end subroutine umat
+
 
 !> The same entry with C linkage and no hidden CMNAME length (CMNAME is char[80], or NULL).
 !> The same arguments as in `umat` may be NULL: those the kernel never reads are opaque

@@ -11,7 +11,7 @@ subroutine umat(stress, statev, ddsdde, sse, spd, scd, rpl, ddsddt, drplde, drpl
                 celent, dfgrd0, dfgrd1, noel, npt, layer, kspt, kstep, kinc)
   use hm_kinds, only: wp
   use hm_status, only: HM_OK
-  use hm_umat, only: umat_core, umat_report
+  use hm_umat, only: umat_core, umat_report, umat_refused_tangent
   implicit none
   character(len=*), intent(in) :: cmname                !! material name (hidden length)
   integer, intent(in) :: ndi, nshr, ntens, nstatv, nprops  !! layout and array sizes
@@ -46,5 +46,10 @@ subroutine umat(stress, statev, ddsdde, sse, spd, scd, rpl, ddsddt, drplde, drpl
   else
     ddsdde = dd
     call umat_report(status, info, props, cmname, noel, npt, pnewdt)
+    if (.not. present(pnewdt)) then
+      ! no cutback can be asked: the tangent of a zero increment (hm_umat)
+      call umat_refused_tangent(s, statev, dd, props, ndi, nshr)
+      ddsdde = dd(perm, perm)
+    end if
   end if
 end subroutine umat

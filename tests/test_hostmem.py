@@ -71,15 +71,20 @@ def test_cmname_read_up_to_its_hidden_length(exe, length, shown):
 
 def test_refused_increment_without_pnewdt(exe):
     """A recoverable refusal (strain increment 0.2 above DE_MAX) with PNEWDT NULL: the message
-    instead of a cutback request, and STRESS/STATEV bit for bit as they went in."""
+    instead of a cutback request, STRESS/STATEV bit for bit as they went in, and DDSDDE the
+    tangent of a zero increment."""
     out, err = run(exe, "recover", HMODEL)
     assert out["unchanged"] == ["1"]
     assert "DE_MAX" in err and "no PNEWDT" in err
+    # DDSDDE: the tangent of a zero increment (the host iterates on without a cutback)
+    assert out["zero_tangent"] == ["1"]
 
 
 def test_refused_increment_with_pnewdt(exe):
-    """The same with a PNEWDT: a cutback in (0, 1) and no message."""
+    """The same with a PNEWDT: a cutback in (0, 1), no message, and DDSDDE as umat_core left
+    it (the identity: the host abandons the increment)."""
     out, err = run(exe, "pnewdt", HMODEL)
+    assert out["zero_tangent"] == ["0"]
     assert out["unchanged"] == ["1"]
     assert 0.0 < float(out["pnewdt"][0]) < 1.0
     assert err == ""

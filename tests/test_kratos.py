@@ -147,17 +147,26 @@ def test_refusal_under_displacement_control_is_reported(tmp_path):
 
 @needs_kratos
 def test_refusal_under_load_control_is_a_non_converged_step(tmp_path):
-    """The same refusals under load control (the axial stress raised by a LINE_LOAD) leave a
-    residual: the step does not converge, Kratos cuts it (8 cycles) and stops with its own
-    "maximum number of cycles" error. The child exits with status 1 (not a signal) and the log
-    holds the kernel's messages."""
+    """Under load control (the axial stress raised from 200 to 350 kPa by a LINE_LOAD in 10
+    steps) with DE_MAX = 1e-4, the last steps ask for more: the UMAT refuses (message, stress
+    and state unchanged, the zero-increment tangent as DDSDDE), the residual stays, the step
+    does not converge, and Kratos halves it. The run finishes with more steps than planned, on
+    the laboratory curve (1e-3 of the stress), no crash, no NaN."""
     mat = hmicro.HModel.paper_table2(de_max=1e-4)
-    K.biaxial(mat, tmp_path, mat.p0, "umat", steps=10, axial_stress=350e3)
-    with pytest.raises(K.KratosError, match=r"exit 1\)") as err:
-        K.run(tmp_path, check_messages=False)
-    assert "maximum number of cycles" in str(err.value)
-    log = (tmp_path / "kratos.log").read_text()
-    assert "hmicro UMAT error" in log and "no PNEWDT" in log
+    case = K.biaxial(mat, tmp_path, mat.p0, "umat", steps=10, axial_stress=350e3)
+    r = K.run(tmp_path, check_messages=False)
+    refusals = [ln for ln in r.log.splitlines() if ln.startswith("hmicro UMAT error")]
+    assert refusals and all("DE_MAX" in ln and "no PNEWDT" in ln for ln in refusals)
+    assert len(r.time) > 10 and np.isclose(r.time[-1], 1.0)
+    assert np.all(np.isfinite(r.stress))
+    s_ax = -r.stress[:, :, :, 1].mean(axis=(1, 2))
+    np.testing.assert_allclose(s_ax, 200e3 + 150e3*r.time, rtol=1e-6)     # the load
+    top = np.where(np.abs(r.nodes[:, 1] - case["height"]) < 1e-9)[0]
+    e_ax = -r.displacement[:, top[0], 1]/case["height"]
+    ref = hmicro.lab.drained_biaxial(hmicro.HModel.paper_table2(), p0=mat.p0,
+                                     axial_strain=0.002, steps=400)
+    np.testing.assert_allclose(s_ax, np.interp(e_ax, ref.data["axial_strain"],
+                                               ref.data["sigma1"]), rtol=1e-3)
 
 
 # --------------------------------------------------------------------- problems 3, 4 --

@@ -114,6 +114,9 @@ int main(int argc, char **argv) {
         printf("unchanged %d\n", !memcmp(s2, stress, sizeof s2) &&
                !memcmp(sv2, statev, (size_t)nstatv*sizeof(double)));
         if (mode[0] == 'p') printf("pnewdt %.17g\n", pnewdt);
+        /* without PNEWDT, DDSDDE is the tangent of a zero increment from the state as it was */
+        hmicro_update(6, nstatv, nprops, s2, sv2, dd2, zero, props, &nsub, &status, info);
+        printf("zero_tangent %d\n", status == 0 && !memcmp(dd, dd2, sizeof dd));
     } else if (!strcmp(mode, "cumat")) {
         int ndi = 3, nshr = 3, ntens = 6;
         memcpy(s2, stress, sizeof s2);

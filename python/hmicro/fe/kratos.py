@@ -189,6 +189,7 @@ class Mesh:
     node_sets: dict[str, np.ndarray] = field(default_factory=dict)
     element_sets: dict[str, np.ndarray] = field(default_factory=dict)
     conditions: dict[str, np.ndarray] = field(default_factory=dict)
+    condition_names: dict[str, str] = field(default_factory=dict)
     condition_name: str = "UPwFaceLoadCondition2D2N"
 
     def mdpa(self, tables: dict[int, tuple[str, np.ndarray]] | None = None,
@@ -209,15 +210,14 @@ class Mesh:
                 for i, (e, p) in enumerate(zip(self.elements, self.properties))]
         out.append("End Elements")
         cond_ids, k = {}, 0
-        if self.conditions:
-            out.append(f"Begin Conditions {self.condition_name}")
-            for name, segs in self.conditions.items():
-                cond_ids[name] = []
-                for seg in segs:
-                    k += 1
-                    cond_ids[name].append(k)
-                    out.append(f"  {k} {int(self.properties[0])} " +
-                               " ".join(str(int(n)) for n in seg))
+        for name, segs in self.conditions.items():
+            out.append(f"Begin Conditions {self.condition_names.get(name, self.condition_name)}")
+            cond_ids[name] = []
+            for seg in segs:
+                k += 1
+                cond_ids[name].append(k)
+                out.append(f"  {k} {int(self.properties[0])} " +
+                           " ".join(str(int(n)) for n in seg))
             out.append("End Conditions")
         names = sorted(set(self.node_sets) | set(self.element_sets))
         for name in names:
@@ -619,6 +619,9 @@ def single_element_3d(material, folder: str | os.PathLike, interface: str = "uma
                tables, set_tables, record={"statev_head": 0})
     return {"strain": strains[1:], "times": times[1:]}
 
+#: sign of NORMAL_CONTACT_STRESS for a compressive pressure (Kratos: compression positive)
+NORMAL_SIGN = 1.0
+
 #: Kratos' 3D Voigt order (xx, yy, zz, xy, yz, xz) -> the UMAT's (11, 22, 33, 12, 13, 23)
 KRATOS_TO_UMAT = [0, 1, 2, 3, 5, 4]
 
@@ -636,8 +639,9 @@ def biaxial(material, folder: str | os.PathLike, p0: float, interface: str = "um
     cons = [_constraint("left", [0, 0, 0], [True, False, False]),
             _constraint("bottom", [0, 0, 0], [False, True, False]),
             _water_fixed("all_nodes")]
-    # the lateral pressure as a line load on the right edge (conditions on its segments)
-    loads = [_line_load_x("right_edge", -p0)]
+    # the lateral pressure as a normal load on the right edge (NORMAL_CONTACT_STRESS: a
+    # variable of its own, so that the corner node does not mix it with a top LINE_LOAD)
+    loads = [_normal_load("right_edge", NORMAL_SIGN*p0)]
     if axial_stress is None:
         tables = {1: ("DISPLACEMENT_Y", _table([[0.0, 0.0], [1.0, -axial_strain*height]]))}
         set_tables = {"top": [1]}
@@ -654,26 +658,31 @@ def biaxial(material, folder: str | os.PathLike, p0: float, interface: str = "um
     st = stage("biaxial", "mesh", "", 0.0, 1.0, 1.0/steps, cons, loads, ["Soil"],
                ["left", "bottom", "top", "all_nodes", "right_edge", "top_edge"], [initial],
                max_iterations=25, min_iterations=1, number_cycles=number_cycles)
-    _add_edge(mesh, "right_edge", "right")
+    _add_edge(mesh, "right_edge", "right", condition="UPwNormalFaceLoadCondition2D2N")
     _add_edge(mesh, "top_edge", "top", reverse=True)
     write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
                tables, set_tables, record={"statev_head": 7})
     return {"width": width, "height": height, "p0": p0}
 
 
-def _line_load_x(part: str, qx: float) -> dict:
-    return {"python_module": "apply_vector_constraint_table_process",
+def _normal_load(part: str, sn: float) -> dict:
+    """NORMAL_CONTACT_STRESS sn on the conditions of ``part`` (UPwNormalFaceLoadCondition2D2N)."""
+    return {"python_module": "apply_scalar_constraint_table_process",
             "kratos_module": "KratosMultiphysics.GeoMechanicsApplication",
-            "process_name": "ApplyVectorConstraintTableProcess",
-            "Parameters": {"model_part_name": f"PorousDomain.{part}", "variable_name": "LINE_LOAD",
-                           "active": [True, False, False], "value": [float(qx), 0.0, 0.0],
-                           "table": [0, 0, 0]}}
+            "process_name": "ApplyScalarConstraintTableProcess",
+            "Parameters": {"model_part_name": f"PorousDomain.{part}",
+                           "variable_name": "NORMAL_CONTACT_STRESS", "is_fixed": False,
+                           "value": float(sn), "table": 0}}
 
 
-def _add_edge(mesh: Mesh, name: str, node_set: str, reverse: bool = False) -> None:
-    """Line-load conditions (UPwFaceLoadCondition2D2N) on the segments of a straight node set,
-    stored on the mesh as ``mesh.conditions[name]``; the segments run counter-clockwise
-    around the domain as the element faces do (``reverse`` for the top and left edges)."""
+def _add_edge(mesh: Mesh, name: str, node_set: str, reverse: bool = False,
+              condition: str = "UPwFaceLoadCondition2D2N") -> None:
+    """Load conditions (``condition``: UPwFaceLoadCondition2D2N for LINE_LOAD,
+    UPwNormalFaceLoadCondition2D2N for NORMAL_CONTACT_STRESS) on the segments of a straight
+    node set, stored on the mesh as ``mesh.conditions[name]``; the segments run
+    counter-clockwise around the domain as the element faces do (``reverse`` for the top and
+    left edges). Both loads are nodal variables: two edges that share a node must carry
+    different variables, or the corner node mixes their loads."""
     ids = mesh.node_sets[node_set]
     pts = mesh.nodes[ids - 1]
     axis = 1 if np.ptp(pts[:, 1]) > np.ptp(pts[:, 0]) else 0
@@ -682,6 +691,7 @@ def _add_edge(mesh: Mesh, name: str, node_set: str, reverse: bool = False) -> No
         order = order[::-1]
     segs = np.column_stack([order[:-1], order[1:]])
     mesh.conditions[name] = segs
+    mesh.condition_names[name] = condition
     mesh.node_sets[name] = order
 
 
