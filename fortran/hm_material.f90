@@ -432,6 +432,14 @@ contains
             '3D-expanded plane strain (NTENS = 6 with zero out-of-plane strain); plane stress '// &
             'is not supported'
     case (HM_ERR_INADMISSIBLE_INITIAL)
+      if (info(4) < 0.0_wp) then
+        msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
+              num(info(2), 5)//' deg) would need a tensile side force, T1/N1 = '// &
+              num(info(3), 5)//' > tan(ALPHA0) = '//num(-info(4), 5)//', and a hexagon '// &
+              'cannot hold one (N1 sin(alpha) - T1 cos(alpha) >= 0; docs/hmodel.md, no '// &
+              'tension): make the initial stress less anisotropic or ALPHA0 larger'
+        return
+      end if
       call admissible_alpha0_range(info(4), amin, amax)
       msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
             num(info(2), 5)//' deg) would need |T1|/N1 = '//num(info(3), 5)//' > tan(PHI_G) = '// &
@@ -568,7 +576,8 @@ contains
               'the state was not made by this model, or was overwritten'
       end if
     case default
-      msg = 'STATEV contains NaN or Inf: the state is corrupt'
+      msg = 'STATEV does not hold an initialised state of this model and NDIR, or is '// &
+            'corrupt; start from zero state variables'
     end select
   end function state_message
 

@@ -41,6 +41,7 @@ def test_anisotropic_initial_stress_is_reproduced():
     assert point.stress[2] == pytest.approx(0.5*(point.stress[0] + point.stress[1]), rel=1e-14)
 
 
+@pytest.mark.filterwarnings("ignore::hmicro.UnitWarning")   # p0 = 1 mPa on purpose
 @pytest.mark.parametrize("alpha0, e_paper", [(60.0, 0.654), (42.8, 0.500)])
 def test_void_ratio_eq24(alpha0, e_paper):
     """Eq. 24, e = 4 sin a (1 + cos a)/pi - 1, at vanishing overlaps (p0 -> 0): 0.654 at
@@ -57,8 +58,8 @@ def test_void_ratio_eq24(alpha0, e_paper):
 
 def test_alpha0_range_matches_the_closed_form():
     """The admissible ALPHA0 range under isotropic stress bounds |T1|/N1 by tan(phi_g):
-    just inside it initialises, just outside it is refused (MODEL_NOTES: about 42 deg for
-    phi_g = 20 deg)."""
+    just inside it initialises, just outside it is refused (docs/hmodel.md#initial-state:
+    41.83 deg for phi_g = 20 deg)."""
     amin, amax = hmicro.HModel.paper_table2().alpha0_range()
     assert 41.5 < amin < 42.5
     hmicro.MaterialPoint(hmicro.HModel.paper_table2(alpha0=amin + 0.01), p0=200e3)
