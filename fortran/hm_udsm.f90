@@ -18,8 +18,8 @@
 !> parameter list serves both entries; PROPS(1) must equal iMod.
 !>
 !> IDTask semantics (PLAXIS UDSM):
-!>   1 initialise the state variables StVar0 from Sig0 (a zero increment through the kernel;
-!>     on a state already initialised it changes nothing);
+!>   1 initialise the state variables StVar0 from Sig0 (the kernel's first call, with a zero
+!>     increment); a state already built (INIT /= 0) is left as it is;
 !>   2 stresses Sig and state StVar at the end of the increment dEps from Sig0, StVar0;
 !>   3 the material stiffness D: the kernel's consistent tangent over the increment dEps
 !>     (computed on copies: Sig0 and StVar0 are not changed);
@@ -36,7 +36,7 @@ module hm_udsm
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_BAD_MODEL, hm_status_recoverable
   use hm_props, only: nprops_of_model, prop_name, prop_unit, HM_MODEL_HMICRO, HM_MODEL_MICRODIR
-  use hm_state, only: NHEADER_HMICRO, NHEADER_MICRODIR, IS_FRAC_SLIDE, JS_FRAC_SLIDE, &
+  use hm_state, only: NHEADER_HMICRO, NHEADER_MICRODIR, IS_INIT, IS_FRAC_SLIDE, JS_FRAC_SLIDE, &
                       state_name, md_state_name
   use hm_material, only: material_nstatv, material_message, HM_MSG_LEN
   use hm_umat, only: umat_core
@@ -97,6 +97,11 @@ contains
     select case (idtask)
     case (1)
       if (nstat <= 0 .or. .not. present(stvar0)) return
+      ! a state already built (INIT set: a later phase, a restart) is left as it is
+      if (stvar0(IS_INIT) /= 0.0_wp) then
+        if (present(stvar)) stvar(1:nstat) = stvar0(1:nstat)
+        return
+      end if
       s = sig0(PERM)
       de = 0.0_wp
       call umat_core(s, stvar0(1:nstat), dd, de, props(1:np), 3, 3, nsub, status, info)

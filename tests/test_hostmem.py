@@ -100,7 +100,7 @@ def test_c_entry_with_nulls(exe):
 @pytest.mark.parametrize("mat", [HMODEL, MICRO], ids=["hmodel", "microdir"])
 def test_udsm_tasks(exe, mat):
     """User_Mod: tasks 4 and 5 with NULL state pointers; 1 initialises StVar0 as the UMAT's
-    first call does; 3 and 2 on an increment with shear (yz for the 3D model) give the kernel's
+    first call does, and leaves a built state alone; 3 and 2 on an increment with shear (yz for the 3D model) give the kernel's
     stress, tangent and state once the PLAXIS order xy, yz, zx is mapped to 12, 13, 23 (exact);
     a fatal parameter gives iAbort = 1 and Sig = Sig0."""
     out, err = run(exe, "udsm", mat)
@@ -108,6 +108,7 @@ def test_udsm_tasks(exe, mat):
     assert out["nstat"][:2] == [str(mat.nstatv)]*2 and out["nstat"][3] == "0"
     assert out["attributes"] == ["1", "1", "0", "1", "abort", "0"]
     assert out["init"] == ["abort", "0"] and out["init_same"] == ["1"]
+    assert out["init_again_same"] == ["1"]       # IDTask 1 on a built state changes nothing
     assert out["stress"][:2] == ["abort", "0"]
     assert float(out["udsm_stress_diff"][0]) == 0.0 and float(out["udsm_stress_diff"][1]) > 1e5
     assert float(out["udsm_d_diff"][0]) == 0.0

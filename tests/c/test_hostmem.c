@@ -186,6 +186,12 @@ int main(int argc, char **argv) {
         memset(statev, 0, (size_t)nstatv*sizeof(double));
         hmicro_update(6, nstatv, nprops, u, statev, udd, zero, props, &nsub, &status, info);
         printf("init_same %d\n", !memcmp(statev, sv2, (size_t)nstatv*sizeof(double)));
+        /* 1 again (a later phase): the state built is left as it is */
+        User_Mod(&task, &imod, &zero_i, &one, &one, &one, &one, &x, &x, &x, &t0, &dt, props,
+                 sig0, &swp0, sv2, zero, D, &bulkw, sig, &swp, sv3, &ipl, &nstat, &nonsym,
+                 &istrsdep, &itimedep, &itang, prj, &zero_i, &iabort);
+        printf("init_again_same %d\n", !memcmp(statev, sv2, (size_t)nstatv*sizeof(double)) &&
+               !memcmp(sv3, sv2, (size_t)nstatv*sizeof(double)));
         /* an increment in PLAXIS order: yz shear (and xy for the 2D model) */
         for (int i = 0; i < 6; i++) deps[i] = 0;
         deps[0] = -1e-4; deps[1] = -0.5e-4;
