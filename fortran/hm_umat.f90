@@ -102,8 +102,9 @@ contains
     if (hm_status_recoverable(status)) then
       factor = 0.5_wp
       if (status == HM_ERR_NONFINITE_STRAIN) factor = 0.25_wp
-      if (status == HM_ERR_INCREMENT_TOO_LARGE .and. info(1) > 0.0_wp) &
+      if (status == HM_ERR_INCREMENT_TOO_LARGE .and. info(1) > 0.0_wp) then
         factor = max(0.1_wp, min(0.5_wp, 0.9_wp*info(2)/info(1)))
+      end if
     else
       factor = PNEWDT_FATAL
     end if

@@ -49,8 +49,9 @@ if [ "$extras" = test ]; then
   # Kratos Multiphysics with its GeoMechanicsApplication for tests/test_kratos.py (wheels
   # on PyPI, about 275 MB): the UMAT and the PLAXIS-format UDSM in a geotechnical code. Pinned:
   # docs/hosts/kratos.md lists the facts of 10.4.4 that hmicro.fe.kratos relies on.
-  .venv/bin/python -m pip install -q KratosMultiphysics==10.4.4 KratosGeoMechanicsApplication==10.4.4 \
-      KratosStructuralMechanicsApplication==10.4.4 KratosLinearSolversApplication==10.4.4 ||
+  .venv/bin/python -m pip install -q KratosMultiphysics==10.4.4 \
+      KratosGeoMechanicsApplication==10.4.4 KratosStructuralMechanicsApplication==10.4.4 \
+      KratosLinearSolversApplication==10.4.4 ||
     echo "setup: no Kratos wheels for this Python/platform; the Kratos tests will be skipped" >&2
 fi
 echo "setup: hmicro installed in $(pwd)/.venv" >&2

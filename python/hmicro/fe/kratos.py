@@ -547,7 +547,7 @@ def single_element(material, folder: str | os.PathLike, interface: str = "umat",
     times = np.linspace(0.0, t_end, 2*steps + 1)
     eyy = np.where(times <= 1.0, oedometric*times, oedometric)
     gxy = np.where(times <= 1.0, 0.0, shear*(times - 1.0))
-    for i, (x, y, _) in enumerate(mesh.nodes, start=1):
+    for i, (_x, y, _) in enumerate(mesh.nodes, start=1):
         part = f"node{i}"
         mesh.node_sets[part] = np.array([i])
         ux = gxy*y
