@@ -7,6 +7,7 @@ HMICRO_REQUIRE_OOFEM=1 (CI), where that is an error."""
 from __future__ import annotations
 
 import os
+import re
 
 import numpy as np
 import pytest
@@ -101,4 +102,7 @@ def test_too_few_state_variables_is_reported(tmp_path):
         O.run(deck, workdir=tmp_path, timeout=300)
     res, _ = O.run(deck, workdir=tmp_path, timeout=300, check=False)
     assert res.returncode == 0                    # OOFEM itself does not stop
-    assert "material HMICRO, element 1, point 0" in res.stdout + res.stderr
+    # OOFEM passes CMNAME as char[80] without Fortran's hidden length, and the UMAT reads no
+    # further than the length it is given: the name is HMICRO cut at whatever that slot holds
+    assert re.search(r"material (H(M(I(C(RO?)?)?)?)?)?, element 1, point 0",
+                     res.stdout + res.stderr)
