@@ -50,7 +50,9 @@ extern "C" {
  * The Abaqus UMAT with C linkage: all arguments by reference as in Fortran, CMNAME a
  * char[80] without the hidden length argument. On a recoverable failure PNEWDT is set in
  * (0, 1); on a fatal one a message goes to stderr and PNEWDT = 1e-6. SSE gets the specific
- * work of the increment. (The Fortran-ABI symbol umat_ is exported too.) Every pointer the
+ * work of the increment. (The Fortran-ABI symbol umat_ is exported too: a C host calling it
+ * passes CMNAME's length as a trailing size_t, which umat_ reads no further than; without it
+ * the name in messages is cut at whatever that argument slot holds.) Every pointer the
  * kernel does not need may be NULL (a Kratos-like host), CMNAME, SSE, PNEWDT, NOEL and NPT
  * included; with PNEWDT NULL every failure is reported by the message alone.
  */
