@@ -91,9 +91,11 @@ def test_refused_increment_with_pnewdt(exe):
 
 
 def test_c_entry_with_nulls(exe):
-    """hmicro_umat with NULL for everything but the arrays and sizes, CMNAME included."""
+    """hmicro_umat with NULL for everything but the arrays and sizes, CMNAME included; a
+    refused increment then returns the zero-increment tangent as DDSDDE."""
     out, err = run(exe, "cumat", HMODEL)
     assert out["same"] == ["1"] and out["after_fatal"] == ["1"]
+    assert out["refused_tangent"] == ["1"]
     assert "(material , element 0, point 0)" in err
 
 

@@ -135,6 +135,17 @@ int main(int argc, char **argv) {
                     props, &nprops, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
                     NULL, NULL);
         printf("after_fatal %d\n", !memcmp(s2, stress, sizeof s2));
+        /* a refused increment with PNEWDT NULL: DDSDDE the zero-increment tangent */
+        props[1] = -props[1];
+        double big[6] = {-0.2, 0, 0, 0, 0, 0};
+        hmicro_umat(stress, statev, dd, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, big,
+                    NULL, NULL, NULL, NULL, NULL, NULL, NULL, &ndi, &nshr, &ntens, &nstatv,
+                    props, &nprops, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
+                    NULL, NULL);
+        memcpy(s2, stress, sizeof s2);
+        memcpy(sv2, statev, (size_t)nstatv*sizeof(double));
+        hmicro_update(6, nstatv, nprops, s2, sv2, dd2, zero, props, &nsub, &status, info);
+        printf("refused_tangent %d\n", status == 0 && !memcmp(dd, dd2, sizeof dd));
     } else if (!strcmp(mode, "names")) {
         int nmod = 0, imod = (int)props[0];
         char buf[256];
