@@ -43,17 +43,33 @@
 !>     f(alpha) = N2 - N1 cos(alpha) - T1 sin(alpha) = 0.
 !> While both contacts are closed f decreases strictly with alpha; where contact 1 is open
 !> (alpha <= alpha_a, d1 >= 2 rg) f = N2 > 0; where contact 2 is open (alpha >= alpha_b,
-!> d2 >= 2 rg) f < 0. Hence:
+!> d2 >= 2 rg) f = -N1 cos(alpha) - T1 sin(alpha), negative since |T1| <= tan(phi_g) N1,
+!> unless alpha > 90 deg - phi_g (below). Hence:
 !>  * if l2^2 + (l1 - 2 rg)^2 >= (4 rg)^2 then alpha_b <= alpha_a: the hexagon can take any
 !>    alpha in [alpha_b, alpha_a] with no force (a mechanism, "open hexagon"). [choice] The
 !>    grains move least: alpha = the point of that interval nearest to alpha_old.
-!>  * otherwise the root is unique, inside (alpha_a, alpha_b) with both contacts closed; it is
-!>    found by safeguarded Newton iterations on delta = alpha - alpha_old.
+!>  * otherwise, if f(alpha_b) <= 0, the root is unique, inside (alpha_a, alpha_b] with both
+!>    contacts closed; it is found by safeguarded Newton iterations on delta = alpha - alpha_old.
+!>  * Contact 2 opens [choice; the paper is silent]: f(alpha_b) > 0, i.e. T1 < -N1 cot(alpha)
+!>    where contact 2 just touches, is possible only where alpha > 90 deg - phi_g (never with
+!>    Table 2). Then Eq. 14 has no root with both contacts closed: contact 2 opens (N2 = 0,
+!>    compression only) and the root lies in (alpha_b, alpha_c), alpha_c = 180 deg - alpha_a
+!>    where contact 1 opens again, with T1 from the same contact law:
+!>        N1 cos(alpha) + T1 sin(alpha) = 0   (s1 = 0; F2 = N1/sin(alpha) > 0, s2 > 0).
+!>    There f = -sin(alpha) (T1 + N1 cot(alpha)) changes sign once: T1 + N1 cot(alpha) grows
+!>    with alpha while contact 1 sticks (kt d1 + kn d1 cot^2 - N1/sin^2 > 0) and stays negative
+!>    while it slides at -tan(phi_g) N1. T1 and the stress are continuous across alpha_b. Such
+!>    a hexagon carries force and reports the regime of contact 1, not REGIME_OPEN. hex_solve
+!>    tests cot(alpha_b) = (l1 - 2 rg)/l2 < tan(phi_g) (one compare), then f(alpha_b), and hands
+!>    the case to hex_solve_open2: a separate routine, so that the code generated for the
+!>    closed root (and every Table-2 result, bit for bit) does not change. hex_solve_batch needs
+!>    nothing: it accepts only roots with d2 < 2 rg, where f is unchanged, and there is none in
+!>    this case (f > 0 at every closed angle); such hexagons go to hex_solve.
 !> Love formula for the hexagon (Eqs 22-23), written with the external forces 2 N2 on the
 !> axis grains and F2 = N1 sin(alpha) - T1 cos(alpha) on each side grain:
 !>     v s1 = 2 N2 l1,   v s2 = 2 F2 l2,   v = h l2 (l1 + d2) / 2  (branch-hexagon area times h).
 module hm_hexagon
-  use hm_kinds, only: wp
+  use hm_kinds, only: wp, pi
   implicit none
   private
 
@@ -61,7 +77,7 @@ module hm_hexagon
   !> contact 1 slides, T1 = +N1 min(tan(phi_g), tan(alpha)) (Coulomb or side-force limit)
   integer, parameter, public :: REGIME_SLIP_POS = 1
   integer, parameter, public :: REGIME_SLIP_NEG = -1 !! contact 1 slides, T1 = -tan(phi_g) N1
-  integer, parameter, public :: REGIME_OPEN = 2      !! a contact is open: no force (mechanism)
+  integer, parameter, public :: REGIME_OPEN = 2      !! no force (mechanism, contact 1 open)
 
   integer, parameter :: MAXIT = 80                   !! Newton/bisection iterations per solve
   real(wp), parameter :: TOL_ANGLE = 1.0e-14_wp      !! convergence of alpha (rad)
@@ -158,7 +174,7 @@ contains
     real(wp) :: pn1(4), pn2(4), pd2(4), pt(4), fz(4), dn1z(4), dn2z(4), dd2z(4), dtz(4)
     real(wp) :: f2, df2(4), inv_c, tanb
     integer :: it, reg
-    logical :: bracketed, side
+    logical :: bracketed, side, done
 
     d0 = p%d0
     kn = p%kn
@@ -169,6 +185,12 @@ contains
     if (l2*l2 + (l1 - d0)**2 >= 4.0_wp*d0*d0) then
       call open_hexagon(p, l1, l2, c0, s0, r)
       return
+    end if
+    if (l1 - d0 < mu*l2) then
+      ! cot(alpha_b) < tan(phi_g): the root may need contact 2 open (module header; never
+      ! with Table 2, whose hexagons take the code below unchanged)
+      call hex_solve_open2(p, l1, l2, c0, s0, t0, r, ok, done)
+      if (done) return
     end if
 
     ! Both contacts closed at the root: safeguarded Newton on delta = alpha - alpha_old.
@@ -642,6 +664,172 @@ contains
     end do
   end subroutine hex_solve_batch
 
+  !> hex_solve where contact 2 opens (module header). f(alpha_b) > 0 at the angle alpha_b where
+  !> contact 2 just touches (N2 = 0) means that the tangential force of contact 1 there is below
+  !> -N1 cot(alpha_b): Eq. 14 then has its root beyond alpha_b, with contact 2 open, where it
+  !> reads N1 cos(alpha) + T1 sin(alpha) = 0. That root is found by safeguarded Newton
+  !> iterations in (alpha_b, alpha_c), alpha_c = 180 deg - alpha_a being the angle beyond 90 deg
+  !> where contact 1 opens again; there f = -N1 cos - T1 sin is continuous, positive at alpha_b
+  !> and zero or negative at alpha_c. `done` is false (and nothing else is set) when
+  !> f(alpha_b) <= 0: the root has both contacts closed, hex_solve goes on.
+  pure subroutine hex_solve_open2(p, l1, l2, c0, s0, t0, r, ok, done)
+    type(hex_params), intent(in) :: p   !! contact constants
+    real(wp), intent(in) :: l1, l2      !! hexagon length and width at the end of step (length)
+    real(wp), intent(in) :: c0, s0      !! cos, sin of alpha_old (-)
+    real(wp), intent(in) :: t0          !! T1 at the start of the step (force)
+    type(hex_result), intent(inout) :: r  !! new state, Love moments and sensitivities
+    logical, intent(out) :: ok          !! false if no root was found
+    logical, intent(out) :: done        !! the root has contact 2 open: r is the result
+    real(wp) :: d0, kn, kt, mu, rr, c, s, d1, d2, n1, delta, tt, t, a_old, lo, hi
+    real(wp) :: inv_s, dd1, dd2, dn1, dtx, f, fp, stp, xi, tanb, inv_fp, f2
+    real(wp) :: pn1(4), pd2(4), pt(4), fz(4), dn1z(4), dd2z(4), dtz(4), df2(4)
+    integer :: it, reg
+    logical :: side
+
+    d0 = p%d0
+    kn = p%kn
+    kt = p%kt
+    mu = p%mu
+    ok = .true.
+    done = .false.
+    a_old = atan2(s0, c0)
+    lo = atan2(l2, l1 - d0) - a_old                          ! alpha_b: d2 = 2 rg
+    hi = pi - asin(min(1.0_wp, 0.5_wp*l2/d0)) - a_old       ! alpha_c: d1 = 2 rg
+    ! f at alpha_b (exact geometry: d1 = |(l1 - d0, l2)|/2)
+    rr = sqrt(l2*l2 + (l1 - d0)**2)
+    c = (l1 - d0)/rr
+    s = l2/rr
+    d1 = 0.5_wp*rr
+    delta = lo
+    n1 = kn*(d0 - d1)
+    call contact1_law(kt, mu, t0, d1, delta, c, s, n1, 0.0_wp, t, dtx, reg, side, xi, tanb)
+    if (.not. (n1 > 0.0_wp .and. -n1*c - t*s > 0.0_wp)) return
+    done = .true.
+
+    ! Safeguarded Newton on delta in (lo, hi), from alpha_old or the middle of the bracket.
+    ok = .false.
+    delta = 0.0_wp
+    if (.not. (delta > lo .and. delta < hi)) delta = 0.5_wp*(lo + hi)
+    inv_fp = -1.0_wp
+    d2 = d0
+    inv_s = 1.0_wp
+    dd2 = 0.0_wp
+    dn1 = 0.0_wp
+    do it = 1, MAXIT
+      call rotate_angle(c0, s0, delta, c, s)
+      inv_s = 1.0_wp/s
+      d1 = 0.5_wp*l2*inv_s
+      d2 = l1 - 2.0_wp*d1*c
+      if (.not. (s > 0.0_wp .and. d1 < d0)) then
+        ! round-off at an end of the bracket: contact 1 open there
+        if (c > 0.0_wp) then
+          lo = max(lo, delta)
+        else
+          hi = min(hi, delta)
+        end if
+        delta = 0.5_wp*(lo + hi)
+        if (hi - lo <= TOL_ANGLE) exit
+        cycle
+      end if
+      n1 = kn*(d0 - d1)
+      dd1 = -d1*c*inv_s             ! d d1 / d alpha
+      dd2 = 2.0_wp*d1*inv_s         ! d d2 / d alpha
+      dn1 = -kn*dd1
+      call contact1_law(kt, mu, t0, d1, delta, c, s, n1, dn1, t, dtx, reg, side, xi, tanb)
+      f = -n1*c - t*s               ! Eq. 14 with N2 = 0
+      fp = -dn1*c + n1*s - dtx*s - t*c
+      if (f > 0.0_wp) then
+        lo = max(lo, delta)
+      else
+        hi = min(hi, delta)
+      end if
+      stp = 0.0_wp
+      if (fp < 0.0_wp) stp = -f/fp
+      if (f == 0.0_wp .or. (fp < 0.0_wp .and. abs(stp) <= TOL_ANGLE) .or. hi - lo <= TOL_ANGLE) then
+        inv_fp = 1.0_wp/fp
+        ok = .true.
+        exit
+      end if
+      if (fp < 0.0_wp .and. delta + stp > lo .and. delta + stp < hi) then
+        delta = delta + stp
+      else
+        delta = 0.5_wp*(lo + hi)
+      end if
+    end do
+    if (.not. ok) return
+
+    r%c = c
+    r%s = s
+    r%t = t
+    r%n1 = n1
+    r%n2 = 0.0_wp
+    r%d1 = d1
+    r%d2 = d2
+    r%regime = reg
+    ! partial derivatives at fixed alpha with respect to z = (l1, l2, alpha_old, T_old), then
+    ! the implicit function theorem on f(alpha; z) = 0 (N2 = 0 identically)
+    pd2 = [1.0_wp, -c*inv_s, 0.0_wp, 0.0_wp]
+    pn1 = [0.0_wp, -0.5_wp*kn*inv_s, 0.0_wp, 0.0_wp]
+    if (side) then
+      pt = tanb*pn1
+    else if (reg == REGIME_STICK) then
+      pt = [0.0_wp, 0.5_wp*kt*delta*inv_s, -kt*d1, 1.0_wp]
+    else
+      pt = xi*mu*pn1
+    end if
+    fz = -c*pn1 - s*pt
+    r%da = -fz*inv_fp
+    dtz = pt + dtx*r%da
+    dn1z = pn1 + dn1*r%da
+    dd2z = pd2 + dd2*r%da
+    r%dt = dtz
+    ! Love moments (s1 = 0: the axis grains are not pushed) and volume
+    f2 = n1*s - t*c
+    r%s1 = 0.0_wp
+    r%ds1 = 0.0_wp
+    r%s2 = 2.0_wp*f2*l2
+    df2 = dn1z*s - dtz*c + (n1*c + t*s)*r%da
+    r%ds2 = 2.0_wp*l2*df2
+    r%ds2(2) = r%ds2(2) + 2.0_wp*f2
+    r%v = 0.5_wp*p%h*l2*(l1 + d2)
+    r%dv = 0.5_wp*p%h*l2*dd2z
+    r%dv(1) = r%dv(1) + 0.5_wp*p%h*l2
+    r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + d2)
+  end subroutine hex_solve_open2
+
+  !> Tangential force of contact 1 at opening angle alpha = alpha_old + delta, as in hex_solve:
+  !> the elastic trial of Eq. 19, the side-force limit, the Coulomb limit; with dT1/dalpha.
+  pure subroutine contact1_law(kt, mu, t0, d1, delta, c, s, n1, dn1, t, dtx, reg, side, xi, tanb)
+    real(wp), intent(in) :: kt, mu       !! tangential stiffness (force/length), tan(phi_g) (-)
+    real(wp), intent(in) :: t0           !! T1 at the start of the step (force)
+    real(wp), intent(in) :: d1, delta    !! branch length d1 (length), alpha - alpha_old (rad)
+    real(wp), intent(in) :: c, s         !! cos, sin of alpha (-)
+    real(wp), intent(in) :: n1, dn1      !! N1 (force) and dN1/dalpha (force/rad)
+    real(wp), intent(out) :: t, dtx      !! T1 (force) and dT1/dalpha (force/rad)
+    integer, intent(out) :: reg          !! REGIME_* of contact 1
+    logical, intent(out) :: side         !! on the side-force limit
+    real(wp), intent(out) :: xi, tanb    !! sign of the slide, tan(alpha) (side limit)
+    real(wp) :: tt
+    tt = t0 + kt*d1*delta
+    xi = sign(1.0_wp, tt)
+    tanb = 0.0_wp
+    side = tt*c > n1*s .and. s < mu*abs(c)
+    if (side) then
+      tanb = s/c
+      reg = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)
+      t = n1*tanb
+      dtx = dn1*tanb + n1/(c*c)
+    else if (abs(tt) <= mu*n1) then
+      reg = REGIME_STICK
+      t = tt
+      dtx = kt*(d1 - delta*d1*c/s)     ! d(kt d1 delta)/dalpha, d d1/dalpha = -d1 cot(alpha)
+    else
+      reg = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, xi > 0.0_wp)
+      t = xi*mu*n1
+      dtx = xi*mu*dn1
+    end if
+  end subroutine contact1_law
+
   !> The exact bracket (alpha_a, alpha_b) of the closed region, as changes from alpha_old.
   pure subroutine closed_bracket(l1, l2, d0, c0, s0, lo, hi)
     real(wp), intent(in) :: l1, l2, d0, c0, s0
@@ -712,7 +900,8 @@ contains
   end subroutine open_hexagon
 
   !> REGIME_* of a stored hexagon state (for reports such as hm_hmodel:hmodel_fabric; not used
-  !> by the solves, which know their regime): open if a contact carries no force, sliding on
+  !> by the solves, which know their regime): open if contact 1 carries no force (the hexagon
+  !> carries nothing; with contact 2 open alone it carries F2, module header), sliding on
   !> the side-force limit (F2 = 0 within a relative 1e-12, where it is tighter than Coulomb) or
   !> on the Coulomb limit (|T1| = tan(phi_g) N1 within 1e-12), else sticking.
   pure elemental integer function hex_regime(mu, c, s, n1, n2, t1)
@@ -720,7 +909,7 @@ contains
     real(wp), intent(in) :: c, s      !! cos, sin of alpha (-)
     real(wp), intent(in) :: n1, n2    !! normal forces (force)
     real(wp), intent(in) :: t1        !! tangential force of contact 1 (force)
-    if (n1 <= 0.0_wp .or. n2 <= 0.0_wp) then
+    if (n1 <= 0.0_wp) then
       hex_regime = REGIME_OPEN
     else if (t1*c >= n1*s*(1.0_wp - 1.0e-12_wp) .and. s < mu*abs(c)) then
       hex_regime = merge(REGIME_SLIP_POS, REGIME_SLIP_NEG, c > 0.0_wp)

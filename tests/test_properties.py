@@ -52,7 +52,7 @@ def hmodel_props(draw, valid_only=False):
         "MODEL": 1.0,
         "KN": draw(st.floats(1e4, 1e9)),
         "KT": draw(st.floats(1e3, 1e9)),
-        "PHI_G": draw(st.floats(5.0, 50.0)),
+        "PHI_G": draw(st.floats(5.0, 85.0)),
         "ALPHA0": draw(st.floats(25.0, 70.0)),
         "RG": draw(st.floats(1e-4, 5e-3)),
         "NDIR": float(draw(st.integers(4, 48))),
@@ -119,8 +119,8 @@ def check_message(status, info, props):
 
 
 def forces_admissible(props, statev, model):
-    """Compressive normal forces, Coulomb-bounded tangential ones (through the kernel's own
-    fabric entry, with the state the update returned)."""
+    """Compressive normal forces, Coulomb-bounded tangential ones and, for the H-model, Eq. 14
+    (through the kernel's own fabric entry, with the state the update returned)."""
     ndir = int(props[6] if model == 1 else props[7])
     mu = np.tan(np.radians(props[3]))
     if model == 1:
@@ -130,6 +130,12 @@ def forces_admissible(props, statev, model):
         tol = 4*kn*2*rg*np.finfo(float).eps + 1e-9*np.abs(n1)
         assert np.all(n1 >= 0) and np.all(n2 >= 0)
         assert np.all(np.abs(t1) <= mu*n1 + tol)
+        # equilibrium of side grain 2 along n (Eq. 14), with N2 = 0 where contact 2 is open
+        # (docs/hmodel.md): the solve's tolerance against the largest N1, plus the round-off
+        # of the overlaps the fabric recomputes from the lengths
+        resid = n2 - n1*np.cos(alpha) - t1*np.sin(alpha)
+        assert np.all(np.abs(resid) <= 1e-9*np.max(n1, initial=0.0) + 1e-12*kn*2*rg), \
+            f"Eq. 14 residual {np.abs(resid).max():.3g} N"
     else:
         n, w, g, gn, om, reg, cone, status = _kernel.hm_md_fabric(props, statev, ndir)
         assert status == 0

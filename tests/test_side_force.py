@@ -283,9 +283,8 @@ def test_random_paths_give_no_tension(phi_g, alpha0, seed):
     tests/test_paths.py) of materials whose friction angle exceeds the opening angle, every
     call gives no tensile principal stress beyond 1e-9 p0, no tensile side force, Coulomb- and
     compression-bounded forces and equilibrium of grain 2 (Eq. 14, to the 1e-10 of
-    tests/test_paths.py), and the side-force limit is reached on the way. (The opening angles
-    stay below 90 deg - phi_g here: above it a T1 below -N1 cot(alpha) would need N2 < 0, a
-    separate case left open; see docs/hmodel.md.)"""
+    tests/test_paths.py), and the side-force limit is reached on the way. (Above 90 deg - phi_g
+    a T1 below -N1 cot(alpha) opens contact 2: tests/test_contact2_limit.py.)"""
     mat = material(phi_g=phi_g, alpha0=alpha0)
     mu = np.tan(np.radians(phi_g))
     rng = np.random.default_rng(seed)
