@@ -721,14 +721,16 @@ contains
       d1 = 0.5_wp*l2*inv_s
       d2 = l1 - 2.0_wp*d1*c
       if (.not. (s > 0.0_wp .and. d1 < d0)) then
-        ! round-off at an end of the bracket: contact 1 open there
-        if (c > 0.0_wp) then
-          lo = max(lo, delta)
-        else
-          hi = min(hi, delta)
+        ! beyond alpha_c (round-off at the end of the bracket): contact 1 open
+        hi = min(hi, delta)
+        if (hi - lo <= TOL_ANGLE) then
+          ! f > 0 up to alpha_c, where every force vanishes (T1 could not catch up with
+          ! -N1 cot(alpha) before contact 1 opened): the hexagon opens, at alpha_c
+          call open_at_alpha_c(p, l1, l2, r)
+          ok = .true.
+          return
         end if
         delta = 0.5_wp*(lo + hi)
-        if (hi - lo <= TOL_ANGLE) exit
         cycle
       end if
       n1 = kn*(d0 - d1)
@@ -796,6 +798,36 @@ contains
     r%dv(1) = r%dv(1) + 0.5_wp*p%h*l2
     r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + d2)
   end subroutine hex_solve_open2
+
+  !> The hexagon at alpha_c (beyond 90 deg, contact 1 just touching, contact 2 open): no force.
+  pure subroutine open_at_alpha_c(p, l1, l2, r)
+    type(hex_params), intent(in) :: p   !! contact constants
+    real(wp), intent(in) :: l1, l2      !! hexagon length and width (length)
+    type(hex_result), intent(inout) :: r  !! the open hexagon
+    real(wp) :: dd2
+    r%regime = REGIME_OPEN
+    r%s = min(1.0_wp, 0.5_wp*l2/p%d0)
+    r%c = -sqrt(max(0.0_wp, 1.0_wp - r%s**2))
+    r%t = 0.0_wp
+    r%n1 = 0.0_wp
+    r%n2 = 0.0_wp
+    r%dt = 0.0_wp
+    r%da = 0.0_wp
+    ! sin(alpha_c) = l2/(2 d0): d alpha_c / d l2 = 1/(2 d0 cos(alpha_c))
+    if (r%c < 0.0_wp) r%da(2) = 0.5_wp/(p%d0*r%c)
+    r%d1 = 0.5_wp*l2/r%s
+    r%d2 = l1 - 2.0_wp*r%d1*r%c
+    r%s1 = 0.0_wp
+    r%s2 = 0.0_wp
+    r%ds1 = 0.0_wp
+    r%ds2 = 0.0_wp
+    ! as open_hexagon: d2 = l1 - l2 cot(alpha), v = h l2 (l1 + d2)/2
+    dd2 = 2.0_wp*r%d1/r%s
+    r%v = 0.5_wp*p%h*l2*(l1 + r%d2)
+    r%dv = 0.5_wp*p%h*l2*([1.0_wp, -r%c/r%s, 0.0_wp, 0.0_wp] + dd2*r%da)
+    r%dv(1) = r%dv(1) + 0.5_wp*p%h*l2
+    r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + r%d2)
+  end subroutine open_at_alpha_c
 
   !> Tangential force of contact 1 at opening angle alpha = alpha_old + delta, as in hex_solve:
   !> the elastic trial of Eq. 19, the side-force limit, the Coulomb limit; with dT1/dalpha.

@@ -131,11 +131,13 @@ def forces_admissible(props, statev, model):
         assert np.all(n1 >= 0) and np.all(n2 >= 0)
         assert np.all(np.abs(t1) <= mu*n1 + tol)
         # equilibrium of side grain 2 along n (Eq. 14), with N2 = 0 where contact 2 is open
-        # (docs/hmodel.md): the solve's tolerance against the largest N1, plus the round-off
-        # of the overlaps the fabric recomputes from the lengths
+        # (docs/hmodel.md), to the solves' tolerance: 1e-9 of the largest N1, plus 100 times
+        # the angle tolerance (1e-14 rad) times the stiffness of Eq. 14 in alpha, of order
+        # (kn + kt) 2 rg per radian (measured 3.4e-10 N at kt = 9.6e6 N/m, rg = 3.9 mm; before
+        # the contact-2 rule the same case gave 1.7e-2 N at N1 = 0.09 N)
         resid = n2 - n1*np.cos(alpha) - t1*np.sin(alpha)
-        assert np.all(np.abs(resid) <= 1e-9*np.max(n1, initial=0.0) + 1e-12*kn*2*rg), \
-            f"Eq. 14 residual {np.abs(resid).max():.3g} N"
+        tol14 = 1e-9*np.max(n1, initial=0.0) + 1e-12*(kn + props[2])*2*rg
+        assert np.all(np.abs(resid) <= tol14), f"Eq. 14 residual {np.abs(resid).max():.3g} N"
     else:
         n, w, g, gn, om, reg, cone, status = _kernel.hm_md_fabric(props, statev, ndir)
         assert status == 0
