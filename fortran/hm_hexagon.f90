@@ -57,8 +57,11 @@
 !>    where contact 1 opens again, with T1 from the same contact law:
 !>        N1 cos(alpha) + T1 sin(alpha) = 0   (s1 = 0; F2 = N1/sin(alpha) > 0, s2 > 0).
 !>    There f = -sin(alpha) (T1 + N1 cot(alpha)) changes sign once: T1 + N1 cot(alpha) grows
-!>    with alpha while contact 1 sticks (kt d1 + kn d1 cot^2 - N1/sin^2 > 0) and stays negative
-!>    while it slides at -tan(phi_g) N1. T1 and the stress are continuous across alpha_b. Such
+!>    with alpha while contact 1 sticks (kt d1 + kn d1 cot^2 - N1/sin^2 > 0 unless kt/kn and
+!>    cot^2 are both below the overlap ratio, within a fraction of a degree of 90 deg) and
+!>    stays negative while it slides at -tan(phi_g) N1; if it never changes sign before alpha_c
+!>    (kt too small) the hexagon ends at alpha_c with no force. T1 and the stress are
+!>    continuous across alpha_b. Such
 !>    a hexagon carries force and reports the regime of contact 1, not REGIME_OPEN. hex_solve
 !>    tests cot(alpha_b) = (l1 - 2 rg)/l2 < tan(phi_g) (one compare), then f(alpha_b), and hands
 !>    the case to hex_solve_open2: a separate routine, so that the code generated for the

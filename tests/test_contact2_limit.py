@@ -206,3 +206,34 @@ def test_increment_size_with_contact2_open():
     errs = [np.max(np.abs(record(g) - ref))/P0 for g in (1e-4, 1e-5)]
     assert errs[0] <= 5e-5, errs
     assert errs[1] <= errs[0]/4, errs
+
+
+def test_hexagon_opens_at_alpha_c_when_t1_cannot_catch_up():
+    """Beyond 90 deg, with T1 on the negative Coulomb limit and a tangential stiffness too small
+    for T1 to reach -N1 cot(alpha) (kt = 1e-6 kn), f stays positive up to alpha_c = 180 deg -
+    alpha_a, where contact 1 opens too: the solve ends there with every force vanishing
+    (before the rule it stayed near alpha_old with T1 = -0.017 N, N1 = 0.02 N, and an Eq. 14
+    residual), and the volume's sensitivities match finite differences (1e-6 relative)."""
+    kn, kt, mu, d0 = 1e6, 1.0, np.tan(np.radians(40.0)), 2e-3
+    a = np.radians(np.array([90.3, 91.0, 93.0]))
+    d1, d2 = d0*(1 - 1e-5), d0*(1 - 1e-6)
+    l1, l2 = d2 + 2*d1*np.cos(a), 2*d1*np.sin(a)
+    n1_old = kn*(d0 - d1)
+    t0 = -mu*n1_old*np.ones(3)
+    z = np.zeros(3)
+
+    def solve(en, et):
+        return _kernel.hm_hex_compare(kn, kt, mu, d0, d0, en, et, l1, l2, np.cos(a), np.sin(a),
+                                      t0)
+    rb, rs, okb, oks = solve(z, z)
+    assert okb == 1 and oks == 1
+    alpha_c = np.pi - np.arcsin(l2/(2*d0))
+    np.testing.assert_allclose(np.arctan2(rs[1], rs[0]), alpha_c, rtol=0, atol=1e-10)
+    assert np.all(np.abs(rs[2]) <= 1e-9*n1_old)
+    assert np.all(rs[4] == 0) and np.all(np.abs(rs[5]) <= 1e-9*n1_old*d0)
+    h = 1e-9
+    for k, length in ((0, l1), (1, l2)):
+        e = np.zeros(3) + h
+        rp = solve(-e if k == 0 else z, -e if k == 1 else z)[1]   # l*exp(h)
+        rm = solve(e if k == 0 else z, e if k == 1 else z)[1]
+        np.testing.assert_allclose(rs[11 + k], (rp[6] - rm[6])/(2*h*length), rtol=1e-6)
