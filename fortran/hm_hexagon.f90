@@ -61,8 +61,8 @@
 !>    cot^2 are both below the overlap ratio, within a fraction of a degree of 90 deg) and
 !>    stays negative while it slides at -tan(phi_g) N1; if it never changes sign before alpha_c
 !>    (kt too small) the hexagon ends at alpha_c with no force. T1 and the stress are
-!>    continuous across alpha_b. Such
-!>    a hexagon carries force and reports the regime of contact 1, not REGIME_OPEN. hex_solve
+!>    continuous across alpha_b. Such a hexagon carries force and reports the regime of
+!>    contact 1, not REGIME_OPEN (hex_regime: open only where N1 = 0). hex_solve
 !>    tests cot(alpha_b) = (l1 - 2 rg)/l2 < tan(phi_g) (one compare), then f(alpha_b), and hands
 !>    the case to hex_solve_open2: a separate routine, so that the code generated for the
 !>    closed root (and every Table-2 result, bit for bit) does not change. hex_solve_batch needs
