@@ -5,7 +5,8 @@ Each child process drives random points (PROPS drawn within and outside the vali
 both models) along random strain paths with host-style cutbacks (a refused increment is
 halved and retried), sometimes corrupting STATEV, sometimes passing NaN strain. Every call is
 checked: a refusal leaves STRESS and STATEV bit for bit as they came in; an accepted call is
-finite; the H-model never returns a tensile principal stress beyond round-off. Children run
+finite; the H-model never returns a tensile principal stress beyond round-off, and (every
+tenth accepted call) its closed hexagons satisfy Eq. 14. Children run
 in separate processes so that a crash would be counted, not fatal.
 
     python benchmarks/soak.py [--calls 1000000] [--procs 2] [--seed 1]
@@ -29,11 +30,12 @@ import numpy as np
 from hmicro import _kernel
 seed, ncalls = int(sys.argv[1]), int(sys.argv[2])
 rng = np.random.default_rng(seed)
-c = dict(calls=0, accepted=0, recoverable=0, fatal=0, nan=0, changed=0, tension=0)
+c = dict(calls=0, accepted=0, recoverable=0, fatal=0, nan=0, changed=0, tension=0, eq14=0,
+         eq14_checked=0)
 REC = set(range(10, 20))
 
 def hm_props():
-    p = np.array([1.0, 10**rng.uniform(4, 9), 10**rng.uniform(3, 9), rng.uniform(5, 50),
+    p = np.array([1.0, 10**rng.uniform(4, 9), 10**rng.uniform(3, 9), rng.uniform(5, 85),
                   rng.uniform(25, 70), 10**rng.uniform(-4, -2.3), float(rng.integers(4, 60)),
                   10**rng.uniform(3, 6), rng.choice([0.0, 1e-3, 1e-2]), rng.choice([0.0, 1e-2])])
     return p
@@ -91,6 +93,15 @@ while c["calls"] < ncalls:
             t = max(np.linalg.eigvalsh(m).max(), s[2])
             if t > 1e-7*np.abs(s).max() + 1e-9:
                 c["tension"] += 1
+            if c["accepted"] % 10 == 0:
+                # Eq. 14 on every closed hexagon: N2 = N1 cos(alpha) + T1 sin(alpha)
+                th, al, n1, t1, n2, d1, d2, reg, e, fst = _kernel.hm_fabric(props, stv, ndir)
+                closed = (n1 > 0) & (n2 > 0)
+                r = np.abs(n2 - n1*np.cos(al) - t1*np.sin(al))[closed]
+                tol = 1e-9*max(n1.max(), 1e-300) + 1e-12*(props[1] + props[2])*2*props[5]
+                c["eq14_checked"] += 1
+                if r.size and r.max() > tol:
+                    c["eq14"] += 1
         stress, statev = s, stv
 print(json.dumps(c))
 '''
@@ -132,6 +143,7 @@ def main():
           f"+ {tot.get('fatal', 0)} fatal")
     print(f"  NaN/Inf on success {tot.get('nan', 0)}, state or stress changed on refusal "
           f"{tot.get('changed', 0)}, H-model tension {tot.get('tension', 0)}, "
+          f"Eq. 14 violated {tot.get('eq14', 0)} of {tot.get('eq14_checked', 0)} checked, "
           f"crashes {tot['crash']}")
 
 

@@ -91,6 +91,9 @@ module hm_hexagon
   real(wp), parameter :: TOL_QUAD = 1.0e-7_wp   !! largest step taken that way (rad)
   real(wp), parameter :: ERR_QUAD = TOL_ANGLE   !! largest estimated error left (rad)
   integer, parameter :: MAXPASS = 4             !! Newton passes of the batch before hex_solve
+  !> Largest Eq. 14 residual, relative to the hexagon's largest force, accepted where a
+  !> solve ends on a collapsed bracket instead of a Newton step (a jump of f, not a root)
+  real(wp), parameter :: EQ14_TOL = 1.0e-6_wp
 
   !> Contact and geometric constants of a hexagon.
   type, public :: hex_params
@@ -313,7 +316,10 @@ contains
       end if
       if (bracketed .and. hi - lo <= TOL_ANGLE) then
         inv_fp = 1.0_wp/fp
-        ok = .true.
+        ! a collapsed bracket is a root only where Eq. 14 holds there: across a jump of f
+        ! (degenerate geometry, alpha near 0 or pi) there is no equilibrium, and the solve
+        ! fails (a cutback) rather than return a hexagon out of balance
+        ok = abs(f) <= EQ14_TOL*max(n1, n2, abs(t))
         exit
       end if
       delta = newd
@@ -687,7 +693,7 @@ contains
     real(wp) :: inv_s, dd1, dd2, dn1, dtx, f, fp, stp, xi, tanb, inv_fp, f2
     real(wp) :: pn1(4), pd2(4), pt(4), fz(4), dn1z(4), dd2z(4), dtz(4), df2(4)
     integer :: it, reg
-    logical :: side
+    logical :: side, seen_neg
 
     d0 = p%d0
     kn = p%kn
@@ -709,6 +715,7 @@ contains
     if (.not. (n1 > 0.0_wp .and. -n1*c - t*s > 0.0_wp)) return
     done = .true.
 
+    seen_neg = .false.
     ! Safeguarded Newton on delta in (lo, hi), from alpha_old or the middle of the bracket.
     ok = .false.
     delta = 0.0_wp
@@ -743,6 +750,7 @@ contains
       call contact1_law(kt, mu, t0, d1, delta, c, s, n1, dn1, t, dtx, reg, side, xi, tanb)
       f = -n1*c - t*s               ! Eq. 14 with N2 = 0
       fp = -dn1*c + n1*s - dtx*s - t*c
+      seen_neg = seen_neg .or. f <= 0.0_wp
       if (f > 0.0_wp) then
         lo = max(lo, delta)
       else
@@ -752,7 +760,15 @@ contains
       if (fp < 0.0_wp) stp = -f/fp
       if (f == 0.0_wp .or. (fp < 0.0_wp .and. abs(stp) <= TOL_ANGLE) .or. hi - lo <= TOL_ANGLE) then
         inv_fp = 1.0_wp/fp
-        ok = .true.
+        ! as in hex_solve: a collapsed bracket must be a root of Eq. 14. Where f stayed
+        ! positive all the way to alpha_c (no f <= 0 seen), the forces vanish there: the
+        ! hexagon opens at alpha_c (below); across a jump of f the solve fails.
+        ok = abs(f) <= EQ14_TOL*max(n1, abs(t))
+        if (.not. ok .and. .not. seen_neg) then
+          call open_at_alpha_c(p, l1, l2, r)
+          ok = .true.
+          return
+        end if
         exit
       end if
       if (fp < 0.0_wp .and. delta + stp > lo .and. delta + stp < hi) then
