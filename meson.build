@@ -129,6 +129,35 @@ py.extension_module('_kernel',
   install: true,
 )
 
+# ------------------- test-only module hmicro._testing (-Dtesting=true) -------
+# Benchmark loops, the plain explicit speed references (fortran/hm_reference.f90) and test
+# hooks: compiled with the kernel's flags in the same build, never part of the kernel library.
+if get_option('testing')
+  testing_c = custom_target('_testing_f2py',
+    input: ['fortran/hm_f2py_testing.f90', 'fortran/hm.f2cmap'],
+    output: ['_testingmodule.c', '_testing-f2pywrappers.f'],
+    command: [py, '-m', 'numpy.f2py', '@INPUT0@',
+              '-m', '_testing', '--lower',
+              '--f2cmap', '@INPUT1@',
+              '--build-dir', '@OUTDIR@'],
+  )
+  py.extension_module('_testing',
+    testing_c,
+    'fortran/hm_reference.f90',
+    'fortran/hm_testing.f90',
+    'fortran/hm_f2py_testing.f90',
+    fortranobject_c,
+    include_directories: inc_np,
+    c_args: f2py_cflags,
+    fortran_args: core_fflags,
+    link_with: hm_core_lib,
+    dependencies: py_dep,
+    link_language: 'fortran',
+    subdir: 'hmicro',
+    install: true,
+  )
+endif
+
 # ------------------------- shared library for FE hosts (umat_, hmicro_umat) ---
 shared_library('hmicro_umat',
   link_whole: hm_core_lib,

@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 import hmicro
-from hmicro import _kernel, lab
+from hmicro import _testing, lab
 
 
 def main() -> None:
@@ -40,7 +40,7 @@ def main() -> None:
     r = lab.drained_biaxial(mat, 200e3, 0.02, 200, fabric_at=(0.02,))
     pt = r.point(-1)
     d = np.diff(r.strain[-2:], axis=0)[0]
-    sec, status = _kernel.hm_bench(pt.stress, pt.statev, d, pt._props, 3, 1, 20000)
+    sec, status = _testing.hm_bench(pt.stress, pt.statev, d, pt._props, 3, 1, 20000)
 
     i = int(np.argmax(res.q))
     print(f"drained biaxial, Table 2, 200 kPa, 10 % axial strain, 1000 increments, "

@@ -1,16 +1,26 @@
-"""Speed of the kernel alone: a compiled loop of UMAT calls (hmicro._kernel.hm_bench), each
-from the same sliding state with the same small loading increment, with the tangent.
+"""Speed of the kernel alone, and its ratio to a plain explicit update in the same run.
 
-Prints ns per hexagon update and microseconds per UMAT call for several direction counts.
-Reference in the same run: the cost of one Python-side MaterialPoint.update (f2py + copies).
-Usage: python benchmarks/bench_kernel.py
+Kernel: a compiled loop of UMAT calls (hmicro._testing.hm_bench: umat_core, i.e. the UMAT
+translation layer, validation, the material update with its consistent tangent), each from the
+same sliding state with the same small loading increment.
+Reference: a compiled loop of the straightforward explicit update of the same hexagons, without
+a tangent (hmicro._testing.hm_bench_reference, fortran/hm_reference.f90: Eq. 20 linearised and
+solved per hexagon, built in the same build with the same flags), with the same copies per call.
+
+Each figure is the minimum over interleaved repetitions (kernel, reference, kernel, ...): the
+machines this runs on are shared, and drift by several per cent between runs. Needs the test
+build (meson option -Dtesting=true; scripts/setup.sh test). Not a test: prints figures only.
+Usage: python benchmarks/bench_kernel.py [--reps N]
 """
+import argparse
+import os
+import platform
 import time
 
 import numpy as np
 
 import hmicro
-from hmicro import _kernel
+from hmicro import _testing
 
 
 def sliding_state(mat, axial=0.01, steps=50):
@@ -28,40 +38,93 @@ def sliding_state(mat, axial=0.01, steps=50):
     return p, deps
 
 
-def main():
-    print(f"{'ndir':>6} {'us/call':>9} {'ns/hexagon':>11} {'sliding':>8} {'open':>6}")
+def kernel_time(p, dstran, props, ncalls):
+    sec, status = _testing.hm_bench(p.stress, p.statev, dstran, props, 3, 1, ncalls)
+    assert status == 0, status
+    return sec
+
+
+def reference_time(p, dstran, props, ncalls):
+    sec, status = _testing.hm_bench_reference(1, p.stress, p.statev, dstran, props, ncalls)
+    assert status == 0, status
+    return sec
+
+
+def interleaved(p, dstran, props, ncalls, reps):
+    """Minimum seconds per call of the kernel and of the reference, interleaved."""
+    tk = tr = np.inf
+    for _ in range(reps):
+        tk = min(tk, kernel_time(p, dstran, props, ncalls))
+        tr = min(tr, reference_time(p, dstran, props, ncalls))
+    return tk, tr
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=7, help="interleaved repetitions (minimum kept)")
+    args = ap.parse_args(argv)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"# {platform.machine()}, {os.cpu_count()} cpus, load average {load:.2f} at start "
+          f"(other processes share the machine: minima of {args.reps} interleaved repetitions)")
+    print(f"{'ndir':>6} {'us/call':>9} {'ns/hexagon':>11} {'ref us':>8} {'ref ns/hex':>11} "
+          f"{'ratio':>6} {'sliding':>8} {'open':>6}")
     for ndir in (36, 90, 180, 360):
         mat = hmicro.HModel.paper_table2(ndir=ndir)
         p, deps = sliding_state(mat)
         dstran = deps*0.1          # a small loading increment (one sub-increment)
         ncalls = max(2000, 2_000_000//ndir)
-        best = np.inf
-        for _ in range(5):
-            sec, status = _kernel.hm_bench(p.stress, p.statev, dstran, mat.props, 3, 1, ncalls)
-            assert status == 0
-            best = min(best, sec)
-        print(f"{ndir:>6} {best*1e6:>9.2f} {best*1e9/ndir:>11.1f} {p.fraction_sliding:>8.2f} "
-              f"{p.fraction_open:>6.2f}")
+        tk, tr = interleaved(p, dstran, mat.props, ncalls, args.reps)
+        print(f"{ndir:>6} {tk*1e6:>9.2f} {tk*1e9/ndir:>11.1f} {tr*1e6:>8.2f} {tr*1e9/ndir:>11.1f} "
+              f"{tk/tr:>6.3f} {p.fraction_sliding:>8.2f} {p.fraction_open:>6.2f}")
+
     mat = hmicro.HModel.paper_table2()
     p, deps = sliding_state(mat)
+    # the reference does the same work: its stress after the small increment is the kernel's
+    # to first order in the increment
+    s_ref, sv_ref = p.stress.copy(), p.statev.copy()
+    _testing.hm_reference_update(1, s_ref, sv_ref, deps*0.1, mat.props)
+    s_k, _, _ = p.trial(deps*0.1)
+    print(f"reference vs kernel stress after the increment, ndir=90: largest difference "
+          f"{np.max(np.abs(s_ref - s_k))/np.max(np.abs(s_k)):.1e} of the largest component")
+
     n = 3000
-    t0 = time.perf_counter()
-    for _ in range(n):
-        p.trial(deps*0.1)
-    t = (time.perf_counter() - t0)/n
-    sec, _ = _kernel.hm_bench(p.stress, p.statev, deps*0.1, mat.props, 3, 1, 20000)
-    print(f"Python MaterialPoint.trial, ndir=90: {t*1e6:.2f} us per call "
-          f"(kernel {sec*1e6:.2f} us, so {100*(1 - sec/t):.0f} % outside the kernel)")
+    tpy = np.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            p.trial(deps*0.1)
+        tpy = min(tpy, (time.perf_counter() - t0)/n)
+    sec = min(kernel_time(p, deps*0.1, mat.props, 20000) for _ in range(3))
+    print(f"Python MaterialPoint.trial, ndir=90: {tpy*1e6:.2f} us per call "
+          f"(kernel {sec*1e6:.2f} us, {1e6*(tpy - sec):.2f} us outside the kernel)")
+
     # FE-sized increments: the default DE_SUB (1e-2) keeps them in one sub-increment; a small
-    # DE_SUB chains sub-increments (scalar path, sensitivities carried through them)
+    # DE_SUB chains sub-increments (scalar path, sensitivities carried through them). The
+    # reference makes one explicit step whatever the size.
     for size in (1e-3, 1e-2):
         d = deps/np.max(np.abs(deps))*size
         for de_sub in (0.0, 1e-4 if size < 5e-3 else 1e-3):
             m2 = hmicro.HModel.paper_table2(de_sub=de_sub)
-            sec, st = _kernel.hm_bench(p.stress, p.statev, d, m2.props, 3, 1, 3000)
+            tk, tr = interleaved(p, d, m2.props, 3000, max(3, args.reps//2))
             label = "default" if de_sub == 0.0 else f"{de_sub:g}"
-            print(f"increment {size:g}, DE_SUB = {label}: {sec*1e6:.2f} us per call"
-                  + ("" if st == 0 else f" (status {st})"))
+            print(f"increment {size:g}, DE_SUB = {label}: {tk*1e6:.2f} us per call, "
+                  f"{tk*1e9/90:.1f} ns/hexagon, ratio {tk/tr:.3f} to the reference")
+
+    # the batch entry against single C calls, on copies of the same point
+    for npt in (64, 256):
+        ts = tb = np.inf
+        for _ in range(args.reps):
+            sec, st = _testing.hm_bench_batch(p.stress, p.statev, deps*0.1, mat.props, npt,
+                                              max(5, 20000//npt), 0)
+            assert st == 0
+            ts = min(ts, sec)
+            sec, st = _testing.hm_bench_batch(p.stress, p.statev, deps*0.1, mat.props, npt,
+                                              max(5, 20000//npt), 1)
+            assert st == 0
+            tb = min(tb, sec)
+        print(f"C entries, {npt} points, ndir=90: hmicro_update {ts*1e6:.2f} us per point, "
+              f"hmicro_update_batch {tb*1e6:.2f} us per point ({100*(1 - tb/ts):.0f} % less)")
+
 
 if __name__ == "__main__":
     main()

@@ -1,7 +1,7 @@
 """Benchmark of the microdirectional model (MODEL = 2): microseconds per UMAT call and
 nanoseconds per direction update (one contact step of one direction in one sub-increment).
 
-The calls are looped in Fortran (hmicro._kernel.hm_bench: the UMAT translation layer and the
+The calls are looped in Fortran (hmicro._testing.hm_bench: the UMAT translation layer and the
 material update, from the same state with the same increment each time), so Python overhead is
 not measured. The state is taken after 2 % of drained-triaxial-like loading (sliding, open and
 cone directions present). Not a test: prints figures only.
@@ -16,7 +16,7 @@ import platform
 import numpy as np
 
 import hmicro
-from hmicro import _kernel
+from hmicro import _testing
 
 
 def loaded_point(mat):
@@ -33,7 +33,7 @@ def bench(mat, dstran, calls, repeat=5):
     props = np.ascontiguousarray(mat.props)
     best = np.inf
     for _ in range(repeat):
-        seconds, status = _kernel.hm_bench(pt.stress, pt.statev, np.asarray(dstran, float),
+        seconds, status = _testing.hm_bench(pt.stress, pt.statev, np.asarray(dstran, float),
                                            props, 3, 3, calls)
         if status != 0:
             raise RuntimeError(f"benchmark call failed with status {status}")

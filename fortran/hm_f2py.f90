@@ -161,37 +161,6 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
   call hmodel_fabric(par, statev, theta, alpha, n1, t1, n2, d1, d2, regime, e)
 end subroutine hm_fabric
 
-!> Benchmark of the kernel alone: ncalls UMAT calls, each from the same state (statev0,
-!> stress0) with the same increment, timed by system_clock. Returns seconds per call.
-subroutine hm_bench(stress0, statev0, dstran, props, ntens, nstatv, nprops, ndi, nshr, ncalls, &
-                    seconds, status)
-  use hm_kinds, only: wp
-  use hm_status, only: HM_OK
-  use hm_umat, only: umat_core
-  use, intrinsic :: iso_fortran_env, only: int64
-  implicit none
-  integer, intent(in) :: ntens, nstatv, nprops, ndi, nshr, ncalls
-  real(wp), intent(in) :: stress0(ntens), statev0(nstatv), dstran(ntens), props(nprops)
-  real(wp), intent(out) :: seconds
-  integer, intent(out) :: status
-  real(wp) :: stress(ntens), statev(nstatv), dd(ntens, ntens), info(4), acc
-  integer(int64) :: t0, t1, rate
-  integer :: i, nsub
-  acc = 0.0_wp
-  status = HM_OK
-  call system_clock(t0, rate)
-  do i = 1, ncalls
-    stress = stress0
-    statev = statev0
-    call umat_core(stress, statev, dd, dstran, props, ndi, nshr, nsub, status, info)
-    if (status /= HM_OK) exit
-    acc = acc + dd(1, 1)
-  end do
-  call system_clock(t1)
-  seconds = real(t1 - t0, wp)/real(rate, wp)/real(max(ncalls, 1), wp)
-  if (acc /= acc) status = -1
-end subroutine hm_bench
-
 !> Name of STATEV(i) of a model for ndir directions.
 subroutine hm_state_name_model(model, i, ndir, name)
   use hm_props, only: HM_MODEL_MICRODIR
@@ -289,41 +258,3 @@ subroutine hm_mixed_step(props, nprops, ndi, nshr, ntens, nstatv, stress, statev
                   rec_dd, rec_head, &
                   rec_iter, nok, status, info)
 end subroutine hm_mixed_step
-
-!> Test hook: the batch and the scalar hexagon solves on the same inputs (one sub-increment,
-!> sensitivities with respect to l1, l2), so that a test can hold them to each other.
-subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb, rs, okb, oks)
-  use hm_kinds, only: wp
-  use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, expm_small
-  implicit none
-  integer, intent(in) :: n
-  real(wp), intent(in) :: kn, kt, mu, d0, h
-  real(wp), intent(in) :: en(n), et(n), l1o(n), l2o(n), c0(n), s0(n), t0(n)
-  real(wp), intent(out) :: rb(13, n), rs(13, n)   !! c, s, t, regime, s1, s2, v, ds1(2), ds2(2), dv(2)
-  integer, intent(out) :: okb, oks
-  type(hex_params) :: p
-  type(hex_result) :: r
-  real(wp) :: l1(n), l2(n), c(n), s(n), t(n), s1(n), s2(n), v(n), ds1(2, n), ds2(2, n), dv(2, n)
-  integer :: reg(n), i
-  logical :: ok
-  p%kn = kn
-  p%kt = kt
-  p%mu = mu
-  p%d0 = d0
-  p%h = h
-  call hex_solve_batch(p, n, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, s1, s2, v, &
-                       ds1, ds2, dv, ok)
-  okb = merge(1, 0, ok)
-  do i = 1, n
-    rb(:, i) = [c(i), s(i), t(i), real(reg(i), wp), s1(i), s2(i), v(i), ds1(:, i), ds2(:, i), &
-                dv(:, i)]
-  end do
-  oks = 1
-  do i = 1, n
-    call hex_solve(p, l1o(i)*expm_small(-en(i)), l2o(i)*expm_small(-et(i)), c0(i), s0(i), t0(i), &
-                   r, ok)
-    if (.not. ok) oks = 0
-    rs(:, i) = [r%c, r%s, r%t, real(r%regime, wp), r%s1, r%s2, r%v, r%ds1(1:2), r%ds2(1:2), &
-                r%dv(1:2)]
-  end do
-end subroutine hm_hex_compare

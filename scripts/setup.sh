@@ -40,7 +40,11 @@ fi
 # Build dependencies are installed into .venv once, and the package is built against them
 # (no isolated build environment to download again on every install).
 .venv/bin/python -m pip install -q "meson-python>=0.16" "meson>=1.1" ninja "numpy>=2.0"
-.venv/bin/python -m pip install -q --no-build-isolation ".[${extras}]"
+# The test extra also builds hmicro._testing (benchmark loops, speed references, test hooks:
+# meson option -Dtesting=true); a normal install does not need it.
+build_args=()
+[ "$extras" = test ] && build_args=(-Csetup-args=-Dtesting=true)
+.venv/bin/python -m pip install -q --no-build-isolation "${build_args[@]}" ".[${extras}]"
 if [ "$extras" = test ]; then
   # OOFEM for tests/test_oofem.py: only a pre-release is on the index (2.6.0.dev1, a wheel for
   # CPython 3.11 on manylinux x86_64), so it must be asked for with --pre.

@@ -35,3 +35,18 @@ def loaded_point(material, p0=200e3, axial_strain=0.01, steps=100):
     for point in drained_biaxial_states(material, p0, axial_strain, steps):
         pass
     return point
+
+
+def testing_module():
+    """hmicro._testing (test hooks, benchmark loops), built by `scripts/setup.sh test`
+    (meson option -Dtesting=true). Without it the tests that need it are skipped, except in
+    CI (CI or HMICRO_REQUIRE_TESTING set), where its absence is an error."""
+    import os
+    try:
+        from hmicro import _testing
+    except ImportError:
+        if os.environ.get("CI") or os.environ.get("HMICRO_REQUIRE_TESTING"):
+            raise
+        pytest.skip("hmicro._testing not built: install with -Csetup-args=-Dtesting=true "
+                    "(scripts/setup.sh test does)", allow_module_level=True)
+    return _testing

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 import hmicro
-from hmicro import _kernel
-from conftest import drained_biaxial_states
+from conftest import drained_biaxial_states, testing_module
+
+_testing = testing_module()
 
 
 def hexagon_states(mat):
@@ -39,7 +40,7 @@ def test_batch_and_scalar_hexagon_solves_agree(size):
     en = size*rng.uniform(-1, 1, m)
     et = size*rng.uniform(-1, 1, m)
     c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in st)
-    rb, rs, okb, oks = _kernel.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(mat.phi_g)),
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(mat.phi_g)),
                                               2*mat.rg, 2*mat.rg, en, et, l1, l2, c0, s0, t0)
     assert okb == 1 and oks == 1
     regimes = set(rs[3].astype(int))
