@@ -18,29 +18,42 @@ py_dep = py.dependency()
 
 # ------------------------------------------------------------------ flags ----
 arch_args = []
+tune = ''
 march = get_option('march')
 if march == 'auto'
   # The widest x86-64 level the build machine runs (the package is built where it is used):
-  # x86-64-v3 (AVX2, FMA; x86 CPUs since about 2013) when available, else x86-64-v2. For a
-  # venv shared with older machines pass -Dmarch=x86-64-v2.
+  # x86-64-v4 (AVX-512) or x86-64-v3 (AVX2, FMA; x86 CPUs since about 2013) when available,
+  # else x86-64-v2; tuned for the build machine's CPU (-mtune=native: instruction choice and
+  # scheduling only, the code runs on any CPU of that level). Measured on an AVX-512 machine
+  # (benchmarks/bench_kernel.py): x86-64-v4 with the default tuning is no faster than v3,
+  # tuned it is 9 % faster. For a venv shared with older machines pass -Dmarch=x86-64-v2.
   march = ''
   if host_machine.cpu_family() == 'x86_64'
     march = 'x86-64-v2'
-    v3 = cc.run('int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports("x86-64-v3") ? 0 : 1; }',
-                name: 'the build machine runs x86-64-v3 code')
-    if v3.compiled() and v3.returncode() == 0 and fc.has_argument('-march=x86-64-v3')
-      march = 'x86-64-v3'
+    foreach level : ['x86-64-v4', 'x86-64-v3']
+      runs = cc.run('int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports("' + level + '") ? 0 : 1; }',
+                    name: 'the build machine runs ' + level + ' code')
+      if runs.compiled() and runs.returncode() == 0 and fc.has_argument('-march=' + level)
+        march = level
+        break
+      endif
+    endforeach
+    if fc.has_argument('-mtune=native') and cc.has_argument('-mtune=native')
+      tune = 'native'
     endif
   endif
 endif
 if march != '' and host_machine.cpu_family() == 'x86_64'
   if fc.has_argument('-march=' + march) and cc.has_argument('-march=' + march)
     arch_args += ['-march=' + march]
+    if tune != ''
+      arch_args += ['-mtune=' + tune]
+    endif
   else
     warning('compiler does not accept -march=' + march + '; ignoring')
   endif
 endif
-message('instruction set: ' + (march == '' ? 'compiler default' : march))
+message('instruction set: ' + (march == '' ? 'compiler default' : march) + (tune == '' ? '' : ', tuned for this CPU'))
 
 # The UMAT argument list is fixed by Abaqus, most dummies are unused; exact float
 # comparisons in the kernel are deliberate (flags, exact zero tests).
