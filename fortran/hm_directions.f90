@@ -3,7 +3,8 @@
 !> Circle (2D model): theta_k = (k - 1) pi / ndir, k = 1..ndir, over [0, pi) (n and -n are the
 !> same hexagon), equal weights 1/ndir. The trapezoidal rule on a periodic integrand is
 !> spectrally accurate for smooth integrands. Each direction is returned as the Voigt vector
-!> pn = (n1^2, n2^2, n1 n2) of n (x) n, so that n.deps.n = pn . (deps11, deps22, gamma12) with
+!> pn(k, :) = (n1^2, n2^2, n1 n2) of n (x) n (one column per component, so that loops over the
+!> directions read contiguous memory), so that n.deps.n = pn . (deps11, deps22, gamma12) with
 !> engineering shear; t (x) t = (1, 1, 0) - pn.
 module hm_directions
   use hm_kinds, only: wp, pi
@@ -16,10 +17,10 @@ module hm_directions
 
 contains
 
-  !> Fill pn(:, k) = (cos^2 theta_k, sin^2 theta_k, cos theta_k sin theta_k) and w(k) = 1/ndir.
+  !> Fill pn(k, :) = (cos^2 theta_k, sin^2 theta_k, cos theta_k sin theta_k) and w(k) = 1/ndir.
   pure subroutine circle_directions(ndir, pn, w)
     integer, intent(in) :: ndir            !! number of directions
-    real(wp), intent(out) :: pn(3, ndir)   !! Voigt vectors of n (x) n (-)
+    real(wp), intent(out) :: pn(ndir, 3)   !! Voigt vectors of n (x) n, by rows (-)
     real(wp), intent(out) :: w(ndir)       !! weights, summing to 1 (-)
     real(wp) :: step, c2(4), s2(4), cr, sr, c1, s1, tmp(4)
     integer :: k, j, k0
@@ -40,9 +41,9 @@ contains
       end do
       do k = k0, min(ndir, k0 + RESYNC - 1), 4
         do j = 1, min(4, ndir - k + 1)
-          pn(1, k + j - 1) = 0.5_wp*(1.0_wp + c2(j))
-          pn(2, k + j - 1) = 0.5_wp*(1.0_wp - c2(j))
-          pn(3, k + j - 1) = 0.5_wp*s2(j)
+          pn(k + j - 1, 1) = 0.5_wp*(1.0_wp + c2(j))
+          pn(k + j - 1, 2) = 0.5_wp*(1.0_wp - c2(j))
+          pn(k + j - 1, 3) = 0.5_wp*s2(j)
         end do
         tmp = c2*cr - s2*sr
         s2 = s2*cr + c2*sr

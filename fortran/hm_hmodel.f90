@@ -77,7 +77,7 @@ contains
     integer, intent(out) :: status         !! HM_OK or an error code
     real(wp), intent(out) :: info(4)       !! details for the message
     type(hex_params) :: hp
-    real(wp) :: pn(3, par%ndir), w(par%ndir), tk(par%ndir), l1k(par%ndir), l2k(par%ndir)
+    real(wp) :: pn(par%ndir, 3), w(par%ndir), tk(par%ndir), l1k(par%ndir), l2k(par%ndir)
     real(wp) :: c0, s0, p, sstar(3), err(3), s1, s2, v, vsum, ssum(3), ratio, asum, perr
     integer :: k, it, n, ic
     logical :: ok
@@ -101,7 +101,7 @@ contains
       vsum = 0.0_wp
       asum = 0.0_wp
       do k = 1, n
-        s1 = pn(1, k)*sstar(1) + pn(2, k)*sstar(2) + 2.0_wp*pn(3, k)*sstar(3)
+        s1 = pn(k, 1)*sstar(1) + pn(k, 2)*sstar(2) + 2.0_wp*pn(k, 3)*sstar(3)
         s2 = sstar(1) + sstar(2) - s1
         call hex_init(hp, c0, s0, s1, s2, tk(k), l1k(k), l2k(k), ok, ratio)
         if (.not. ok .and. ratio < 0.0_wp) then
@@ -115,7 +115,7 @@ contains
         end if
         ! v and the principal stresses of hexagon k (Eqs 22-23 hold by construction)
         v = 0.5_wp*hp%h*l2k(k)*(2.0_wp*l1k(k) - 2.0_wp*(0.5_wp*l2k(k)/s0)*c0)
-        ssum = ssum + w(k)*v*((s1 - s2)*pn(:, k) + [s2, s2, 0.0_wp])
+        ssum = ssum + w(k)*v*((s1 - s2)*pn(k, :) + [s2, s2, 0.0_wp])
         vsum = vsum + w(k)*v
         asum = asum + w(k)*v/hp%h
       end do
@@ -174,7 +174,7 @@ contains
 
     type(hex_params) :: hp
     type(hex_result) :: r
-    real(wp) :: pn(3, par%ndir), w(par%ndir)
+    real(wp) :: pn(par%ndir, 3), w(par%ndir)
     ! the new state is kept apart until the update is known to be finite (then committed);
     ! everything else lives per batch of CHUNK hexagons, so that the stack does not grow
     ! with more than these five blocks
@@ -182,11 +182,13 @@ contains
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix
     real(wp) :: ben(CHUNK), bet(CHUNK), bc(CHUNK), bs(CHUNK)
     real(wp) :: bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ba1(2, CHUNK), ba2(2, CHUNK), bav(2, CHUNK)
+    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
+    ! d(v s1, v s2, v)/d(en, et) of each hexagon, one array per derivative (love_chunk)
+    real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     integer :: breg(CHUNK), k0, nk
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
     type(love_sums) :: acc
-    real(wp) :: asum, zs(9), zt(13), chk, chk4(4)
+    real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: nslide, nopen
     integer :: n, m, k, j, i, ic, is, it, il1, il2
     logical :: ok
@@ -207,7 +209,7 @@ contains
     il2 = block_start(IB_L2, n) - 1
     nslide = 0
     nopen = 0
-    ! running sums of the Love average and its tangent (love_add), in direction order
+    ! running sums of the Love average and its tangent (love_chunk), in direction order
     zs = 0.0_wp
     zt = 0.0_wp
 
@@ -217,7 +219,7 @@ contains
         nk = min(CHUNK, n - k0 + 1)
         do i = 1, nk
           k = k0 + i - 1
-          ben(i) = pn(1, k)*deps(1) + pn(2, k)*deps(2) + pn(3, k)*deps(3)   ! n.deps.n
+          ben(i) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)   ! n.deps.n
           bet(i) = tr - ben(i)                                                ! t.deps.t
         end do
         call hex_solve_batch(hp, nk, ben, bet, statev(il1 + k0:il1 + k0 + nk - 1), &
@@ -242,20 +244,22 @@ contains
           nopen = nopen + merge(1, 0, breg(i) == REGIME_OPEN)
           nslide = nslide + abs(merge(breg(i), 0, breg(i) /= REGIME_OPEN))
           ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
-          ba1(1, i) = -bds1(1, i)*l1n(k)
-          ba1(2, i) = -bds1(2, i)*l2n(k)
-          ba2(1, i) = -bds2(1, i)*l1n(k)
-          ba2(2, i) = -bds2(2, i)*l2n(k)
-          bav(1, i) = -bdv(1, i)*l1n(k)
-          bav(2, i) = -bdv(2, i)*l2n(k)
+          a1e(i) = -bds1(1, i)*l1n(k)
+          a1t(i) = -bds1(2, i)*l2n(k)
+          a2e(i) = -bds2(1, i)*l1n(k)
+          a2t(i) = -bds2(2, i)*l2n(k)
+          ave(i) = -bdv(1, i)*l1n(k)
+          avt(i) = -bdv(2, i)*l2n(k)
         end do
-        call love_chunk(zs, zt, nk, w(k0:), pn(:, k0:), bs1, bs2, bv, ba1, ba2, bav)
+        call love_chunk(zs, zt, nk, w(k0:k0 + nk - 1), pn(k0:k0 + nk - 1, 1), &
+                        pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
+                        a2e, a2t, ave, avt)
       end do
     else
       do k0 = 1, n, CHUNK
       nk = min(CHUNK, n - k0 + 1)
       do k = k0, k0 + nk - 1
-        en = pn(1, k)*deps(1) + pn(2, k)*deps(2) + pn(3, k)*deps(3)   ! n.deps.n
+        en = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)   ! n.deps.n
         et = tr - en                                                  ! t.deps.t
         e1 = expm_small(-en*rm)
         e2 = expm_small(-et*rm)
@@ -317,11 +321,16 @@ contains
         bs1(i) = r%s1
         bs2(i) = r%s2
         bv(i) = r%v
-        ba1(:, i) = a1
-        ba2(:, i) = a2
-        bav(:, i) = av
+        a1e(i) = a1(1)
+        a1t(i) = a1(2)
+        a2e(i) = a2(1)
+        a2t(i) = a2(2)
+        ave(i) = av(1)
+        avt(i) = av(2)
       end do
-      call love_chunk(zs, zt, nk, w(k0:), pn(:, k0:), bs1, bs2, bv, ba1, ba2, bav)
+      call love_chunk(zs, zt, nk, w(k0:k0 + nk - 1), pn(k0:k0 + nk - 1, 1), &
+                      pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
+                      a2e, a2t, ave, avt)
       end do
     end if
 
@@ -342,7 +351,8 @@ contains
     acc%bmat(1, 2) = acc%bmat(2, 1)
     acc%bmat(1, 3) = acc%bmat(3, 1)
     acc%bmat(2, 3) = acc%bmat(3, 2)
-    sig = (acc%sdev + [acc%s2sum, acc%s2sum, 0.0_wp])/acc%vsum
+    rv = 1.0_wp/acc%vsum
+    sig = (acc%sdev + [acc%s2sum, acc%s2sum, 0.0_wp])*rv
     asum = acc%vsum/hp%h
     ! D = (dS - sig (x) dV) / V, with dS = B + c (x) I + I (x) e + acc%a22 I (x) I, dV = acc%vvec + acc%vt I
     do i = 1, 3
@@ -351,7 +361,7 @@ contains
     do i = 1, 2
       ddsdde(:, i) = ddsdde(:, i) + acc%cvec + acc%a22*[1.0_wp, 1.0_wp, 0.0_wp] - sig*acc%vt
     end do
-    ddsdde = ddsdde/acc%vsum
+    ddsdde = ddsdde*rv
 
     ! Commit only a finite update: one sum over the new state (a sum of finite numbers of
     ! this size is finite; NaN and Inf propagate), the stress, the tangent and the volume.
@@ -388,53 +398,62 @@ contains
   !> Add a batch of nk hexagons to the running sums of the Love average and of its tangent
   !> (Eq. 21), in direction order, with t(x)t = I - n(x)n, I = (1, 1, 0):
   !> sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I, and likewise for the tangent.
-  !> zs: stress and volume sums, zt: tangent sums; (a1, a2, av) = d(v s1, v s2, v)/d(en, et)
-  !> of each hexagon. Two loops, each with few enough running sums to stay in registers.
-  pure subroutine love_chunk(zs, zt, nk, w, p, s1, s2, v, a1, a2, av)
-    real(wp), intent(inout) :: zs(9), zt(13)  !! running sums
-    integer, intent(in) :: nk                 !! hexagons in the batch
-    real(wp), intent(in) :: w(:)              !! quadrature weights from the batch's first (-)
-    real(wp), intent(in) :: p(:, :)           !! n(x)n in Voigt form (11, 22, 12), likewise
-    real(wp), intent(in) :: s1(:), s2(:), v(:)   !! Love moments v s1, v s2 and volumes
-    real(wp), intent(in) :: a1(:, :), a2(:, :), av(:, :)  !! their d / d(en, et)
-    real(wp) :: x, y, b, wk, p1, p2, p3
+  !> zs: stress and volume sums, zt: tangent sums; (a1e, a1t), (a2e, a2t), (ave, avt) =
+  !> d(v s1, v s2, v)/d(en, et) of each hexagon. Two loops, each with few enough running sums
+  !> to stay in registers: the sums are local scalars inside the loops (the dummies zs, zt
+  !> would be loaded and stored at every hexagon), each taking its terms in direction order.
+  pure subroutine love_chunk(zs, zt, nk, w, p1, p2, p3, s1, s2, v, a1e, a1t, a2e, a2t, ave, avt)
+    real(wp), intent(inout) :: zs(9), zt(13)        !! running sums
+    integer, intent(in) :: nk                       !! hexagons in the batch
+    real(wp), intent(in) :: w(nk)                   !! quadrature weights (-)
+    real(wp), intent(in) :: p1(nk), p2(nk), p3(nk)  !! n(x)n in Voigt form (11, 22, 12) (-)
+    real(wp), intent(in) :: s1(nk), s2(nk), v(nk)   !! Love moments v s1, v s2 and volumes
+    real(wp), intent(in) :: a1e(nk), a1t(nk), a2e(nk), a2t(nk), ave(nk), avt(nk)  !! their d/d(en, et)
+    real(wp) :: x, y, b, wk, q1, q2, q3
+    real(wp) :: z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13
     integer :: k
+    z1 = zs(1); z2 = zs(2); z3 = zs(3); z4 = zs(4); z5 = zs(5)
+    z6 = zs(6); z7 = zs(7); z8 = zs(8); z9 = zs(9)
     do k = 1, nk
       wk = w(k)
       x = wk*(s1(k) - s2(k))
-      y = wk*(av(1, k) - av(2, k))
-      zs(1) = zs(1) + x*p(1, k)
-      zs(2) = zs(2) + x*p(2, k)
-      zs(3) = zs(3) + x*p(3, k)
-      zs(4) = zs(4) + wk*s2(k)
-      zs(5) = zs(5) + wk*v(k)
-      zs(6) = zs(6) + y*p(1, k)
-      zs(7) = zs(7) + y*p(2, k)
-      zs(8) = zs(8) + y*p(3, k)
-      zs(9) = zs(9) + wk*av(2, k)
+      y = wk*(ave(k) - avt(k))
+      z1 = z1 + x*p1(k)
+      z2 = z2 + x*p2(k)
+      z3 = z3 + x*p3(k)
+      z4 = z4 + wk*s2(k)
+      z5 = z5 + wk*v(k)
+      z6 = z6 + y*p1(k)
+      z7 = z7 + y*p2(k)
+      z8 = z8 + y*p3(k)
+      z9 = z9 + wk*avt(k)
     end do
+    zs = [z1, z2, z3, z4, z5, z6, z7, z8, z9]
+    z1 = zt(1); z2 = zt(2); z3 = zt(3); z4 = zt(4); z5 = zt(5); z6 = zt(6); z7 = zt(7)
+    z8 = zt(8); z9 = zt(9); z10 = zt(10); z11 = zt(11); z12 = zt(12); z13 = zt(13)
     do k = 1, nk
       wk = w(k)
-      p1 = p(1, k)
-      p2 = p(2, k)
-      p3 = p(3, k)
-      b = wk*(a1(1, k) - a1(2, k) - a2(1, k) + a2(2, k))
-      x = wk*(a1(2, k) - a2(2, k))
-      y = wk*(a2(1, k) - a2(2, k))
-      zt(1) = zt(1) + b*p1*p1
-      zt(2) = zt(2) + b*p2*p1
-      zt(3) = zt(3) + b*p3*p1
-      zt(4) = zt(4) + b*p2*p2
-      zt(5) = zt(5) + b*p3*p2
-      zt(6) = zt(6) + b*p3*p3
-      zt(7) = zt(7) + x*p1
-      zt(8) = zt(8) + x*p2
-      zt(9) = zt(9) + x*p3
-      zt(10) = zt(10) + y*p1
-      zt(11) = zt(11) + y*p2
-      zt(12) = zt(12) + y*p3
-      zt(13) = zt(13) + wk*a2(2, k)
+      q1 = p1(k)
+      q2 = p2(k)
+      q3 = p3(k)
+      b = wk*(a1e(k) - a1t(k) - a2e(k) + a2t(k))
+      x = wk*(a1t(k) - a2t(k))
+      y = wk*(a2e(k) - a2t(k))
+      z1 = z1 + b*q1*q1
+      z2 = z2 + b*q2*q1
+      z3 = z3 + b*q3*q1
+      z4 = z4 + b*q2*q2
+      z5 = z5 + b*q3*q2
+      z6 = z6 + b*q3*q3
+      z7 = z7 + x*q1
+      z8 = z8 + x*q2
+      z9 = z9 + x*q3
+      z10 = z10 + y*q1
+      z11 = z11 + y*q2
+      z12 = z12 + y*q3
+      z13 = z13 + wk*a2t(k)
     end do
+    zt = [z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13]
   end subroutine love_chunk
 
 
