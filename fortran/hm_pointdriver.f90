@@ -8,10 +8,9 @@
 !> C (eps - eps0) = f g (isochoric, proportional). Targets move linearly with the step
 !> fraction f. Conventions are the UMAT's (tension positive).
 module hm_pointdriver
-  use hm_kinds, only: wp
+  use hm_kinds, only: wp, finite
   use hm_status, only: HM_OK
   use hm_umat, only: umat_core
-  use, intrinsic :: ieee_arithmetic, only: ieee_is_finite
   implicit none
   private
 
@@ -120,12 +119,12 @@ contains
           rhs(ns + k) = gt(k) - dot_product(cmat(k, ie(1:ne)), deps(ie(1:ne)))
         end do
         call solve_small(nu, jac, rhs, ok)
-        if (.not. ok .or. .not. all(ieee_is_finite(rhs(1:nu)))) rhs(1:nu) = 0.0_wp
+        if (.not. ok .or. .not. all(finite(rhs(1:nu)))) rhs(1:nu) = 0.0_wp
         deps(iu(1:nu)) = rhs(1:nu)
       end if
 
       do it = 1, max(1, maxit)
-        if (.not. all(ieee_is_finite(deps))) then
+        if (.not. all(finite(deps))) then
           status = DRV_SINGULAR
           return
         end if

@@ -39,43 +39,46 @@ contains
     real(wp), intent(out), optional :: stress_start(:)  !! STRESS at the start of the increment
                                                !! (the initial state on the first call)
     real(wp) :: sig(6), deps(6), dd(6, 6), sig0(6)
-    integer :: ntens, i, map(6)
+    integer :: ntens
 
     ntens = size(stress)
     info = 0.0_wp
     nsub = 0
+    ! 1. layout: both accepted layouts are the first NTENS components of the 3D Voigt vector
+    if (.not. ((ntens == 4 .and. ndi == 3 .and. nshr == 1) .or. &
+               (ntens == 6 .and. ndi == 3 .and. nshr == 3)) .or. &
+        size(dstran) /= ntens .or. size(ddsdde, 1) /= ntens .or. size(ddsdde, 2) /= ntens) then
+      status = HM_ERR_NTENS
+      info(1:3) = [real(ntens, wp), real(ndi, wp), real(nshr, wp)]
+      call identity(ddsdde)
+      return
+    end if
+    ! 2. tension positive -> compression positive
+    sig(1:ntens) = -stress
+    sig(ntens + 1:6) = 0.0_wp
+    deps(1:ntens) = -dstran
+    deps(ntens + 1:6) = 0.0_wp
+    ! 3. material
+    call material_update(props, statev, sig, deps, dd, nsub, status, info, sig0)
+    if (status /= HM_OK) then
+      call identity(ddsdde)
+      return
+    end if
+    if (present(stress_start)) stress_start = -sig0(1:ntens)
+    ! 4. back to the FE convention
+    stress = -sig(1:ntens)
+    ddsdde = dd(1:ntens, 1:ntens)
+  end subroutine umat_core
+
+  !> DDSDDE of a refused call: the identity (on its leading square, whatever its shape).
+  pure subroutine identity(ddsdde)
+    real(wp), intent(out) :: ddsdde(:, :)  !! DDSDDE
+    integer :: i
     ddsdde = 0.0_wp
     do i = 1, min(size(ddsdde, 1), size(ddsdde, 2))
       ddsdde(i, i) = 1.0_wp
     end do
-    ! 1. layout
-    if (ntens == 4 .and. ndi == 3 .and. nshr == 1) then
-      map(1:4) = [1, 2, 3, 4]
-    else if (ntens == 6 .and. ndi == 3 .and. nshr == 3) then
-      map = [1, 2, 3, 4, 5, 6]
-    else
-      status = HM_ERR_NTENS
-      info(1:3) = [real(ntens, wp), real(ndi, wp), real(nshr, wp)]
-      return
-    end if
-    if (size(dstran) /= ntens .or. size(ddsdde, 1) /= ntens .or. size(ddsdde, 2) /= ntens) then
-      status = HM_ERR_NTENS
-      info(1:3) = [real(ntens, wp), real(ndi, wp), real(nshr, wp)]
-      return
-    end if
-    ! 2. tension positive -> compression positive
-    sig = 0.0_wp
-    deps = 0.0_wp
-    sig(map(1:ntens)) = -stress
-    deps(map(1:ntens)) = -dstran
-    ! 3. material
-    call material_update(props, statev, sig, deps, dd, nsub, status, info, sig0)
-    if (status /= HM_OK) return
-    if (present(stress_start)) stress_start = -sig0(map(1:ntens))
-    ! 4. back to the FE convention
-    stress = -sig(map(1:ntens))
-    ddsdde = dd(map(1:ntens), map(1:ntens))
-  end subroutine umat_core
+  end subroutine identity
 
   !> Step 5: a recoverable failure asks for a cutback (PNEWDT in (0, 1), never raised);
   !> a fatal one prints a clear message on standard error and asks for a drastic cutback, so
