@@ -20,6 +20,27 @@ subroutine hm_update(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprop
   call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
 end subroutine hm_update
 
+!> One UMAT call on copies of STRESS and STATEV, returned with DDSDDE (the point's arrays are
+!> left as they are): hm_update with the copies made by f2py, for MaterialPoint.trial/update.
+subroutine hm_trial(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprops, ndi, nshr, &
+                    nsub, status, info)
+  use hm_kinds, only: wp
+  use hm_umat, only: umat_core
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops, ndi, nshr
+  real(wp), intent(inout) :: stress(ntens)        !! STRESS, tension positive (a copy, returned)
+  !f2py intent(in, out, copy) stress
+  real(wp), intent(inout) :: statev(nstatv)       !! STATEV (a copy, returned)
+  !f2py intent(in, out, copy) statev
+  real(wp), intent(out) :: ddsdde(ntens, ntens)   !! DDSDDE
+  real(wp), intent(in) :: dstran(ntens)           !! DSTRAN, engineering shear
+  real(wp), intent(in) :: props(nprops)           !! PROPS
+  integer, intent(out) :: nsub                    !! sub-increments used
+  integer, intent(out) :: status                  !! HM_OK = 0 or an error code
+  real(wp), intent(out) :: info(4)                !! details for hm_message
+  call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
+end subroutine hm_trial
+
 !> Many UMAT calls on one material point along a strain-increment path (strain control),
 !> stopping at the first failure: stresses(:, j) after increment j; nok increments done.
 subroutine hm_strain_path(stress, statev, dstrans, props, ntens, nstatv, nprops, nsteps, ndi, &

@@ -82,25 +82,26 @@ class MaterialPoint:
             self.strain = self.strain + dstrain
             self.ddsdde = ddsdde
             self.nsub = nsub
-        return stress.copy(), np.array(ddsdde)
+            # the point keeps these arrays: the caller gets its own
+            return stress.copy(), ddsdde.copy(order="K")
+        return stress, ddsdde
 
     def trial(self, dstrain):
         """Stress, tangent and state after ``dstrain`` without changing the point."""
         stress, statev, ddsdde, _ = self._call(dstrain)
-        return stress, np.array(ddsdde), statev
+        return stress, ddsdde, statev
 
     def _call(self, dstrain):
-        """One kernel call on copies of the state: (stress, statev, ddsdde, nsub)."""
+        """One kernel call on copies of the state: (stress, statev, ddsdde, nsub), new arrays
+        (the copies are made by the compiled wrapper, hm_trial)."""
         dstrain = np.ascontiguousarray(dstrain, dtype=np.float64)
         if dstrain.shape != (self.ntens,):
             raise ValueError(f"dstrain must have {self.ntens} components, got {dstrain.shape}")
-        stress = self.stress.copy()
-        statev = self.statev.copy()
-        ddsdde, nsub, status, info = _kernel.hm_update(stress, statev, dstrain, self._props,
-                                                       self._ndi, self._nshr)
+        stress, statev, ddsdde, nsub, status, info = _kernel.hm_trial(
+            self.stress, self.statev, dstrain, self._props, self._ndi, self._nshr)
         if status != 0:
             K.check(status, info, self._props, "material point update")
-        return stress, statev, ddsdde, int(nsub)
+        return stress, statev, ddsdde, nsub
 
     def set_state(self, stress, statev, strain, ddsdde=None) -> None:
         """Overwrite the point's state (used by drivers to commit a converged trial)."""
