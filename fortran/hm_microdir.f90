@@ -318,9 +318,10 @@ contains
     integer :: ierr
     integer :: reg(par%ndir)
     logical :: hasx(par%ndir), has
-    real(wp) :: q(6, 3), eps(6), axis(3), rm, znew(3), dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
+    real(wp) :: eps(6), axis(3), rm, znew(3), dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
     real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, sg, f, dfdc, e, a1
-    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6)
+    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t33(3, 3), t36(3, 6), t6(6)
+    real(wp) :: dl(6, 6)
     integer :: nd, m, j, k, i, ign, it1, it2, iom
 
     info = 0.0_wp
@@ -393,8 +394,11 @@ contains
         z(:, k) = znew
         e = ef(k)
         if (f > 0.0_wp) e = exp(par%lambda*dv(1, k)*rm*(1.0_wp - f))
+        ! (products into local arrays first: a product of parts of the allocatable arrays
+        ! would be a temporary on the heap)
         if (hasx(k)) then
-          jx(:, :, k) = matmul(dzdz, jx(:, :, k))
+          t36 = matmul(dzdz, jx(:, :, k))
+          jx(:, :, k) = t36
           jomx(:, k) = e*jomx(:, k)
         end if
         if (dfdc > 0.0_wp) then
@@ -404,11 +408,13 @@ contains
           do i = 1, 6
             dvx(:, i) = -rm*dv(:, k)*gf(i)
           end do
-          jx(:, :, k) = jx(:, :, k) + matmul(dzdv, dvx)
+          t36 = matmul(dzdv, dvx)
+          jx(:, :, k) = jx(:, :, k) + t36
           hasx(k) = .true.
         end if
         a1 = (1.0_wp - f)*rm
-        jz(:, :, k) = matmul(dzdz, jz(:, :, k)) + a1*dzdv
+        t33 = matmul(dzdz, jz(:, :, k))
+        jz(:, :, k) = t33 + a1*dzdv
         om(k) = om(k)*e
         jom(:, k) = e*jom(:, k)
         jom(1, k) = jom(1, k) + par%lambda*a1*om(k)
@@ -417,32 +423,53 @@ contains
     end do
 
     sig = 0.0_wp
-    ddsdde = 0.0_wp
+    dl = 0.0_wp
     nslide = 0.0_wp
     nopen = 0.0_wp
     ncone = 0.0_wp
     ncont = 0.0_wp
     do k = 1, nd
       wk = w(k)
-      q = qa(:, :, k)
       gp = z(:, k)
       if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
-      sig = sig + (wk*om(k))*matmul(q, gp)
+      ! products with the Voigt rows Q = qa(:, :, k) written out in the order of the sums of
+      ! matmul (the same numbers, without the temporary matmul makes for a part of an
+      ! allocatable array, and with constant sizes the compiler unrolls)
+      t6 = qa(:, 1, k)*gp(1)
+      t6 = t6 + qa(:, 2, k)*gp(2)
+      t6 = t6 + qa(:, 3, k)*gp(3)
+      sig = sig + (wk*om(k))*t6
       ! d(omegar g+)/d dv = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (gt = 0 when open)
       mm = om(k)*jz(:, :, k)
       if (.not. (z(1, k) > 0.0_wp)) mm(1, :) = 0.0_wp
       do i = 1, 3
         mm(:, i) = mm(:, i) + gp*jom(i, k)
       end do
-      qm = wk*matmul(q, mm)
-      ddsdde = ddsdde + matmul(qm, transpose(q))
+      ! qm = w Q mm, then dl + qm Q^T
+      do j = 1, 3
+        t6 = qa(:, 1, k)*mm(1, j)
+        t6 = t6 + qa(:, 2, k)*mm(2, j)
+        t6 = t6 + qa(:, 3, k)*mm(3, j)
+        qm(:, j) = wk*t6
+      end do
+      do j = 1, 6
+        t6 = qm(:, 1)*qa(j, 1, k)
+        t6 = t6 + qm(:, 2)*qa(j, 2, k)
+        t6 = t6 + qm(:, 3)*qa(j, 3, k)
+        dl(:, j) = dl(:, j) + t6
+      end do
       if (hasx(k)) then
         mmx = om(k)*jx(:, :, k)
         if (.not. (z(1, k) > 0.0_wp)) mmx(1, :) = 0.0_wp
         do i = 1, 6
           mmx(:, i) = mmx(:, i) + gp*jomx(i, k)
         end do
-        ddsdde = ddsdde + wk*matmul(q, mmx)
+        do j = 1, 6
+          t6 = qa(:, 1, k)*mmx(1, j)
+          t6 = t6 + qa(:, 2, k)*mmx(2, j)
+          t6 = t6 + qa(:, 3, k)*mmx(3, j)
+          dl(:, j) = dl(:, j) + wk*t6
+        end do
       end if
       ncont = ncont + wk*om(k)
       ncone = ncone + wk*fr(k)
@@ -457,6 +484,7 @@ contains
       statev(iom + k) = om(k)
     end do
 
+    ddsdde = dl
     statev(JS_NCONT) = ncont
     statev(JS_FRAC_SLIDE) = nslide
     statev(JS_FRAC_OPEN) = nopen
