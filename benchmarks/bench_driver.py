@@ -54,7 +54,7 @@ def main() -> None:
           f"= {100*inside/tot:.0f} % of the best run; outside the UMAT calls: "
           f"{100*(1 - inside/tot):.0f} %")
     print(f"  per material-point call end to end: {1e6*best/ncalls:.1f} us; a pure-Python "
-          f"implementation needs several ms per call (MODEL_NOTES: 4-10 ms), i.e. "
+          f"implementation needs several ms per call (an estimate: 4-10 ms), i.e. "
           f"{4e-3*ncalls:.0f}-{10e-3*ncalls:.0f} s for this test: ratio "
           f"{4e-3*ncalls/best:.0f}-{10e-3*ncalls/best:.0f}")
     print(f"  peak q = {res.q[i]/1e3:.1f} kPa at {100*res.axial_strain[i]:.2f} %")

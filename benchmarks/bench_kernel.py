@@ -89,10 +89,11 @@ def main(argv=None):
 
     n = 3000
     tpy = np.inf
+    dsmall = deps*0.1
     for _ in range(3):
         t0 = time.perf_counter()
         for _ in range(n):
-            p.trial(deps*0.1)
+            p.trial(dsmall)
         tpy = min(tpy, (time.perf_counter() - t0)/n)
     sec = min(kernel_time(p, deps*0.1, mat.props, 20000) for _ in range(3))
     print(f"Python MaterialPoint.trial, ndir=90: {tpy*1e6:.2f} us per call "

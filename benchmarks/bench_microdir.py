@@ -1,10 +1,13 @@
 """Benchmark of the microdirectional model (MODEL = 2): microseconds per UMAT call and
-nanoseconds per direction update (one contact step of one direction in one sub-increment).
+nanoseconds per direction update (one contact step of one direction in one sub-increment), and
+the ratio to a plain explicit update of the same directions without a tangent and without the
+cone (hmicro._testing.hm_bench_reference, fortran/hm_reference.f90), compiled in the same build.
 
 The calls are looped in Fortran (hmicro._testing.hm_bench: the UMAT translation layer and the
 material update, from the same state with the same increment each time), so Python overhead is
 not measured. The state is taken after 2 % of drained-triaxial-like loading (sliding, open and
-cone directions present). Not a test: prints figures only.
+cone directions present). Minima of interleaved repetitions (kernel, reference, ...): the
+machine may be shared. Needs the test build (-Dtesting=true). Not a test: prints figures only.
 
     python benchmarks/bench_microdir.py [--calls N]
 """
@@ -26,21 +29,24 @@ def loaded_point(mat):
     return pt
 
 
-def bench(mat, dstran, calls, repeat=5):
-    """Seconds per call: the best of `repeat` loops of `calls` calls (the least disturbed by
-    other processes on the machine)."""
+def bench(mat, dstran, calls, repeat=7):
+    """Seconds per call of the kernel and of the reference: the best of `repeat` interleaved
+    loops of `calls` calls (the least disturbed by other processes on the machine)."""
     pt = loaded_point(mat)
     props = np.ascontiguousarray(mat.props)
-    best = np.inf
+    d = np.asarray(dstran, float)
+    best = ref = np.inf
     for _ in range(repeat):
-        seconds, status = _testing.hm_bench(pt.stress, pt.statev, np.asarray(dstran, float),
-                                           props, 3, 3, calls)
+        seconds, status = _testing.hm_bench(pt.stress, pt.statev, d, props, 3, 3, calls)
         if status != 0:
             raise RuntimeError(f"benchmark call failed with status {status}")
         best = min(best, seconds)
-    seconds = best
+        seconds, status = _testing.hm_bench_reference(2, pt.stress, pt.statev, d, props, calls)
+        if status != 0:
+            raise RuntimeError(f"reference call failed with status {status}")
+        ref = min(ref, seconds)
     _, _, sv = pt.trial(dstran)
-    return seconds, int(sv[6])
+    return best, ref, int(sv[6])
 
 
 def main(argv=None):
@@ -48,15 +54,16 @@ def main(argv=None):
     ap.add_argument("--calls", type=int, default=2000)
     args = ap.parse_args(argv)
     print(f"# {platform.processor() or platform.machine()}, {platform.python_version()}")
-    print(f"{'NDIR':>5} {'cone':>5} {'|deps|':>8} {'NSUB':>5} {'us/call':>9} {'ns/dir-update':>14}")
+    print(f"{'NDIR':>5} {'cone':>5} {'|deps|':>8} {'NSUB':>5} {'us/call':>9} {'ns/dir-update':>14} "
+          f"{'ref us':>8} {'ratio':>6}")
     for ndir in (43, 151, 295):
         for theta_e in (0.0, 32.0):
             mat = hmicro.MicroDirectional.paper_table1(ndir=ndir, theta_e=theta_e)
             for de in (1e-4, 1e-3):
                 dstran = np.array([-de, 0.4*de, 0.4*de, 0, 0, 0])
-                sec, nsub = bench(mat, dstran, max(10, args.calls//nsub_guess(de)))
+                sec, ref, nsub = bench(mat, dstran, max(10, args.calls//nsub_guess(de)))
                 print(f"{ndir:5d} {theta_e:5.0f} {de:8.0e} {nsub:5d} {sec*1e6:9.2f} "
-                      f"{sec*1e9/(ndir*nsub):14.1f}")
+                      f"{sec*1e9/(ndir*nsub):14.1f} {ref*1e6:8.2f} {sec/ref:6.2f}")
 
 
 def nsub_guess(de):

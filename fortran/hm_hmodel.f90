@@ -53,7 +53,7 @@ contains
                      + (0.5_wp*deps(3))**2)
   end function strain_emax_2d
 
-  !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form, MODEL_NOTES):
+  !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form, docs/hmodel.md, admissibility):
   !> (sin^2 a - cos^2 a - cos(a)/2) / (2 sin a cos a + sin(a)/2).
   pure real(wp) function isotropic_ratio(alpha)
     real(wp), intent(in) :: alpha  !! opening angle (rad)
