@@ -145,3 +145,19 @@ subroutine hm_bench_batch(stress0, statev0, dstran, props, ntens, nstatv, nprops
   integer, intent(out) :: status
   call bench_batch(stress0, statev0, dstran, props, npt, ncalls, mode, seconds, status)
 end subroutine hm_bench_batch
+
+!> The same points through one hmicro_update_batch call and through single hmicro_update calls
+!> (hm_testing:batch_compare), for a test to hold them bit for bit.
+subroutine hm_batch_compare(stress, statev, dstran, props, ntens, nstatv, nprops, npt, bst, bsv, &
+                            bdd, bstat, sst, ssv, sdd, sstat)
+  use hm_kinds, only: wp
+  use hm_testing, only: batch_compare
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops, npt
+  real(wp), intent(in) :: stress(ntens, npt), statev(nstatv, npt), dstran(ntens, npt)
+  real(wp), intent(in) :: props(nprops)
+  real(wp), intent(out) :: bst(ntens, npt), bsv(nstatv, npt), bdd(ntens, ntens, npt)
+  real(wp), intent(out) :: sst(ntens, npt), ssv(nstatv, npt), sdd(ntens, ntens, npt)
+  integer, intent(out) :: bstat(npt), sstat(npt)
+  call batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, sstat)
+end subroutine hm_batch_compare

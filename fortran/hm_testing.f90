@@ -6,7 +6,7 @@ module hm_testing
   implicit none
   private
 
-  public :: bench_batch
+  public :: bench_batch, batch_compare
 
 contains
 
@@ -77,5 +77,54 @@ contains
     end do
     seconds = real(total, c_double)/real(rate, c_double)/real(max(ncalls*npt, 1), c_double)
   end subroutine bench_batch
+
+  !> The same npt points (stress(:, j), statev(:, j), increment dstran(:, j)) updated by one
+  !> hmicro_update_batch call and by npt hmicro_update calls: results b* and s*.
+  subroutine batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, &
+                           sstat)
+    interface
+      subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
+                                     props, status) bind(C, name='hmicro_update_batch')
+        import :: c_int, c_double
+        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
+        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
+        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
+        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
+        integer(c_int), intent(out) :: status(npt)
+      end subroutine hmicro_update_batch
+      subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
+                               status, info) bind(C, name='hmicro_update')
+        import :: c_int, c_double
+        integer(c_int), value, intent(in) :: ntens, nstatv, nprops
+        real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
+        real(c_double), intent(out) :: ddsdde(ntens, ntens)
+        real(c_double), intent(in) :: dstran(ntens), props(nprops)
+        integer(c_int), intent(out) :: nsub, status
+        real(c_double), intent(out) :: info(4)
+      end subroutine hmicro_update
+    end interface
+    real(c_double), intent(in) :: stress(:, :), statev(:, :)   !! points (ntens, npt), (nstatv, npt)
+    real(c_double), intent(in) :: dstran(:, :), props(:)       !! increments, PROPS
+    real(c_double), intent(out) :: bst(:, :), bsv(:, :), bdd(:, :, :), sst(:, :), ssv(:, :), sdd(:, :, :)
+    integer, intent(out) :: bstat(:), sstat(:)                 !! status per point
+    integer(c_int) :: ist(size(stress, 2)), nsub, s1
+    real(c_double) :: info(4)
+    integer :: j, npt, ntens, nstatv
+    ntens = size(stress, 1)
+    npt = size(stress, 2)
+    nstatv = size(statev, 1)
+    bst = stress
+    bsv = statev
+    call hmicro_update_batch(int(npt, c_int), int(ntens, c_int), int(nstatv, c_int), &
+                             int(size(props), c_int), bst, bsv, bdd, dstran, props, ist)
+    bstat = ist
+    sst = stress
+    ssv = statev
+    do j = 1, npt
+      call hmicro_update(int(ntens, c_int), int(nstatv, c_int), int(size(props), c_int), &
+                         sst(:, j), ssv(:, j), sdd(:, :, j), dstran(:, j), props, nsub, s1, info)
+      sstat(j) = s1
+    end do
+  end subroutine batch_compare
 
 end module hm_testing

@@ -37,7 +37,7 @@ def loaded_point(material, p0=200e3, axial_strain=0.01, steps=100):
     return point
 
 
-def testing_module():
+def load_testing_module():
     """hmicro._testing (test hooks, benchmark loops), built by `scripts/setup.sh test`
     (meson option -Dtesting=true). Without it the tests that need it are skipped, except in
     CI (CI or HMICRO_REQUIRE_TESTING set), where its absence is an error."""

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import drained_biaxial_states, testing_module
+from conftest import drained_biaxial_states, load_testing_module
 
-_testing = testing_module()
+_testing = load_testing_module()
 
 
 def hexagon_states(mat):
