@@ -163,11 +163,25 @@ contains
   pure subroutine voigt_rows(n, t1, t2, q)
     real(wp), intent(in) :: n(3), t1(3), t2(3)  !! direction and tangent basis
     real(wp), intent(out) :: q(6, 3)            !! columns pn, pt1, pt2
-    q(:, 1) = [n(1)*n(1), n(2)*n(2), n(3)*n(3), n(1)*n(2), n(1)*n(3), n(2)*n(3)]
-    q(:, 2) = [t1(1)*n(1), t1(2)*n(2), t1(3)*n(3), 0.5_wp*(t1(1)*n(2) + t1(2)*n(1)), &
-               0.5_wp*(t1(1)*n(3) + t1(3)*n(1)), 0.5_wp*(t1(2)*n(3) + t1(3)*n(2))]
-    q(:, 3) = [t2(1)*n(1), t2(2)*n(2), t2(3)*n(3), 0.5_wp*(t2(1)*n(2) + t2(2)*n(1)), &
-               0.5_wp*(t2(1)*n(3) + t2(3)*n(1)), 0.5_wp*(t2(2)*n(3) + t2(3)*n(2))]
+    ! element by element (array constructors here cost a temporary per call)
+    q(1, 1) = n(1)*n(1)
+    q(2, 1) = n(2)*n(2)
+    q(3, 1) = n(3)*n(3)
+    q(4, 1) = n(1)*n(2)
+    q(5, 1) = n(1)*n(3)
+    q(6, 1) = n(2)*n(3)
+    q(1, 2) = t1(1)*n(1)
+    q(2, 2) = t1(2)*n(2)
+    q(3, 2) = t1(3)*n(3)
+    q(4, 2) = 0.5_wp*(t1(1)*n(2) + t1(2)*n(1))
+    q(5, 2) = 0.5_wp*(t1(1)*n(3) + t1(3)*n(1))
+    q(6, 2) = 0.5_wp*(t1(2)*n(3) + t1(3)*n(2))
+    q(1, 3) = t2(1)*n(1)
+    q(2, 3) = t2(2)*n(2)
+    q(3, 3) = t2(3)*n(3)
+    q(4, 3) = 0.5_wp*(t2(1)*n(2) + t2(2)*n(1))
+    q(5, 3) = 0.5_wp*(t2(1)*n(3) + t2(3)*n(1))
+    q(6, 3) = 0.5_wp*(t2(2)*n(3) + t2(3)*n(2))
   end subroutine voigt_rows
 
   !> Regime of a stored contact state (for directions not updated in a call).
