@@ -44,7 +44,7 @@ fi
 # meson option -Dtesting=true); a normal install does not need it.
 build_args=()
 [ "$extras" = test ] && build_args=(-Csetup-args=-Dtesting=true)
-.venv/bin/python -m pip install -q --no-build-isolation "${build_args[@]}" ".[${extras}]"
+.venv/bin/python -m pip install -q --no-build-isolation ${build_args[@]+"${build_args[@]}"} ".[${extras}]"
 if [ "$extras" = test ]; then
   # OOFEM for tests/test_oofem.py: only a pre-release is on the index (2.6.0.dev1, a wheel for
   # CPython 3.11 on manylinux x86_64), so it must be asked for with --pre.
