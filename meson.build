@@ -18,29 +18,42 @@ py_dep = py.dependency()
 
 # ------------------------------------------------------------------ flags ----
 arch_args = []
+tune = ''
 march = get_option('march')
 if march == 'auto'
   # The widest x86-64 level the build machine runs (the package is built where it is used):
-  # x86-64-v3 (AVX2, FMA; x86 CPUs since about 2013) when available, else x86-64-v2. For a
-  # venv shared with older machines pass -Dmarch=x86-64-v2.
+  # x86-64-v4 (AVX-512) or x86-64-v3 (AVX2, FMA; x86 CPUs since about 2013) when available,
+  # else x86-64-v2; tuned for the build machine's CPU (-mtune=native: instruction choice and
+  # scheduling only, the code runs on any CPU of that level). Measured on an AVX-512 machine
+  # (benchmarks/bench_kernel.py): x86-64-v4 with the default tuning is no faster than v3,
+  # tuned it is 9 % faster. For a venv shared with older machines pass -Dmarch=x86-64-v2.
   march = ''
   if host_machine.cpu_family() == 'x86_64'
     march = 'x86-64-v2'
-    v3 = cc.run('int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports("x86-64-v3") ? 0 : 1; }',
-                name: 'the build machine runs x86-64-v3 code')
-    if v3.compiled() and v3.returncode() == 0 and fc.has_argument('-march=x86-64-v3')
-      march = 'x86-64-v3'
+    foreach level : ['x86-64-v4', 'x86-64-v3']
+      runs = cc.run('int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports("' + level + '") ? 0 : 1; }',
+                    name: 'the build machine runs ' + level + ' code')
+      if runs.compiled() and runs.returncode() == 0 and fc.has_argument('-march=' + level)
+        march = level
+        break
+      endif
+    endforeach
+    if fc.has_argument('-mtune=native') and cc.has_argument('-mtune=native')
+      tune = 'native'
     endif
   endif
 endif
 if march != '' and host_machine.cpu_family() == 'x86_64'
   if fc.has_argument('-march=' + march) and cc.has_argument('-march=' + march)
     arch_args += ['-march=' + march]
+    if tune != ''
+      arch_args += ['-mtune=' + tune]
+    endif
   else
     warning('compiler does not accept -march=' + march + '; ignoring')
   endif
 endif
-message('instruction set: ' + (march == '' ? 'compiler default' : march))
+message('instruction set: ' + (march == '' ? 'compiler default' : march) + (tune == '' ? '' : ', tuned for this CPU'))
 
 # The UMAT argument list is fixed by Abaqus, most dummies are unused; exact float
 # comparisons in the kernel are deliberate (flags, exact zero tests).
@@ -130,6 +143,35 @@ py.extension_module('_kernel',
   subdir: 'hmicro',
   install: true,
 )
+
+# ------------------- test-only module hmicro._testing (-Dtesting=true) -------
+# Benchmark loops, the plain explicit speed references (fortran/hm_reference.f90) and test
+# hooks: compiled with the kernel's flags in the same build, never part of the kernel library.
+if get_option('testing')
+  testing_c = custom_target('_testing_f2py',
+    input: ['fortran/hm_f2py_testing.f90', 'fortran/hm.f2cmap'],
+    output: ['_testingmodule.c', '_testing-f2pywrappers.f'],
+    command: [py, '-m', 'numpy.f2py', '@INPUT0@',
+              '-m', '_testing', '--lower',
+              '--f2cmap', '@INPUT1@',
+              '--build-dir', '@OUTDIR@'],
+  )
+  py.extension_module('_testing',
+    testing_c,
+    'fortran/hm_reference.f90',
+    'fortran/hm_testing.f90',
+    'fortran/hm_f2py_testing.f90',
+    fortranobject_c,
+    include_directories: inc_np,
+    c_args: f2py_cflags,
+    fortran_args: core_fflags,
+    link_with: hm_core_lib,
+    dependencies: py_dep,
+    link_language: 'fortran',
+    subdir: 'hmicro',
+    install: true,
+  )
+endif
 
 # ------------------------- shared library for FE hosts (umat_, hmicro_umat) ---
 # The PLAXIS-format UDSM (fortran/hm_udsm.f90) is exported from the same library. gfortran
