@@ -13,6 +13,9 @@ import pytest
 
 import hmicro
 from hmicro import _kernel
+from conftest import load_testing_module
+
+_testing = load_testing_module()
 
 P0 = 200e3
 MATERIALS = [(80.0, 30.0), (70.0, 35.0), (60.0, 30.0)]
@@ -176,7 +179,7 @@ def test_batch_and_scalar_solves_agree_with_contact2_open(size):
     et = size*rng.uniform(-1, 1, m)
     c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in st)
     mu = np.tan(np.radians(80.0))
-    rb, rs, okb, oks = _kernel.hm_hex_compare(mat.kn, mat.kt, mu, 2*mat.rg, 2*mat.rg,
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, mu, 2*mat.rg, 2*mat.rg,
                                               en, et, l1, l2, c0, s0, t0)
     assert okb == 1 and oks == 1
     fscale = np.max(np.abs(rs[4:6]))
@@ -223,7 +226,7 @@ def test_hexagon_opens_at_alpha_c_when_t1_cannot_catch_up():
     z = np.zeros(3)
 
     def solve(en, et):
-        return _kernel.hm_hex_compare(kn, kt, mu, d0, d0, en, et, l1, l2, np.cos(a), np.sin(a),
+        return _testing.hm_hex_compare(kn, kt, mu, d0, d0, en, et, l1, l2, np.cos(a), np.sin(a),
                                       t0)
     rb, rs, okb, oks = solve(z, z)
     assert okb == 1 and oks == 1

@@ -11,6 +11,9 @@ import pytest
 
 import hmicro
 from hmicro import _kernel
+from conftest import load_testing_module
+
+_testing = load_testing_module()
 
 P0 = 200e3
 MU = 1.0  # tan(45 deg)
@@ -185,7 +188,7 @@ def test_batch_and_scalar_solves_agree_on_the_side_limit(size):
     en = size*rng.uniform(-1, 1, m)
     et = size*rng.uniform(-1, 1, m)
     c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in st)
-    rb, rs, okb, oks = _kernel.hm_hex_compare(mat.kn, mat.kt, MU, 2*mat.rg, 2*mat.rg,
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, MU, 2*mat.rg, 2*mat.rg,
                                               en, et, l1, l2, c0, s0, t0)
     assert okb == 1 and oks == 1
     fscale = np.max(np.abs(rs[4:6]))
@@ -215,7 +218,7 @@ def test_batch_fast_path_is_unchanged_away_from_the_side_limit():
     c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in p.statev[7:7 + 5*36].reshape(5, 36))
     rng = np.random.default_rng(3)
     en, et = 1e-5*rng.uniform(-1, 1, 36), 1e-5*rng.uniform(-1, 1, 36)
-    rb, rs, okb, oks = _kernel.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(20.0)),
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(20.0)),
                                               2*mat.rg, 2*mat.rg, en, et, l1, l2, c0, s0, t0)
     assert okb == 1 and oks == 1
     closed = rs[3] != 2
