@@ -29,13 +29,14 @@ import dataclasses
 import math
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 import numpy as np
 
 from . import lab
-from ._errors import KernelError
+from ._errors import KernelError, UnitWarning
 from .driver import DriverError
 from .executors import SerialExecutor, get_executor, progress_enabled
 from .labdata import LabTest
@@ -206,7 +207,11 @@ class _Problem:
         vals = {}
         for name, lg, v in zip(self.names, self.log, x):
             vals[name] = float(10.0**v) if lg else float(v)
-        return dataclasses.replace(self.material, **vals)
+        # trial points of the optimiser are not the user's input: no unit-slip warnings for
+        # them (the start and the bounds are the user's, and were checked as given)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UnitWarning)
+            return dataclasses.replace(self.material, **vals)
 
     def residuals(self, outs) -> tuple[np.ndarray, list]:
         parts, failed = [], []
