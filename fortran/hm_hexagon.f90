@@ -137,7 +137,7 @@ contains
   pure elemental real(wp) function exp_series(x)
     real(wp), intent(in) :: x  !! argument, |x| < 1e-2 (-)
     exp_series = 1.0_wp + x*(1.0_wp + x*(0.5_wp + x*(1.0_wp/6.0_wp + x*(1.0_wp/24.0_wp &
-                 + x*(1.0_wp/120.0_wp + x*(1.0_wp/720.0_wp + x/5040.0_wp))))))
+                 + x*(1.0_wp/120.0_wp + x*(1.0_wp/720.0_wp + x*(1.0_wp/5040.0_wp)))))))
   end function exp_series
 
   !> cos and sin of (alpha0 + delta) from those of alpha0, without a trigonometric call for
@@ -150,13 +150,14 @@ contains
     if (abs(delta) < 1.0e-4_wp) then
       ! truncation below delta**6/720 < 2e-27
       d2 = delta*delta
-      cd = 1.0_wp - d2*(0.5_wp - d2/24.0_wp)
-      sd = delta*(1.0_wp - d2*(1.0_wp/6.0_wp - d2/120.0_wp))
+      cd = 1.0_wp - d2*(0.5_wp - d2*(1.0_wp/24.0_wp))
+      sd = delta*(1.0_wp - d2*(1.0_wp/6.0_wp - d2*(1.0_wp/120.0_wp)))
     else if (abs(delta) < 5.0e-2_wp) then
       d2 = delta*delta
-      cd = 1.0_wp - d2*(0.5_wp - d2*(1.0_wp/24.0_wp - d2*(1.0_wp/720.0_wp - d2/40320.0_wp)))
+      cd = 1.0_wp - d2*(0.5_wp - d2*(1.0_wp/24.0_wp - d2*(1.0_wp/720.0_wp &
+           - d2*(1.0_wp/40320.0_wp))))
       sd = delta*(1.0_wp - d2*(1.0_wp/6.0_wp - d2*(1.0_wp/120.0_wp - d2*(1.0_wp/5040.0_wp &
-           - d2/362880.0_wp))))
+           - d2*(1.0_wp/362880.0_wp)))))
     else
       cd = cos(delta)
       sd = sin(delta)
@@ -430,13 +431,20 @@ contains
       l1(i) = l1o(i)*exp_series(-en(i))
       l2(i) = l2o(i)*exp_series(-et(i))
     end do
+    ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
+    ! batch-wide check (a vectorised maximum)
+    e2 = 0.0_wp
     do i = 1, nk
-      ! beyond the series' range (sub-increments above 1e-2): the intrinsic
-      if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
-        l1(i) = l1o(i)*exp(-en(i))
-        l2(i) = l2o(i)*exp(-et(i))
-      end if
+      e2 = max(e2, abs(en(i)), abs(et(i)))
     end do
+    if (e2 >= 1.0e-2_wp) then
+      do i = 1, nk
+        if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
+          l1(i) = l1o(i)*exp(-en(i))
+          l2(i) = l2o(i)*exp(-et(i))
+        end if
+      end do
+    end if
     ! Mechanisms first (no Newton for them), then the others packed together.
     do i = 1, nk
       mech(i) = l2(i)**2 + (l1(i) - d0)**2 - 4.0_wp*d0*d0     ! >= 0: a mechanism
@@ -505,9 +513,9 @@ contains
       delta = pdl(j)
       ! cos, sin of alpha_old + delta, series valid for |delta| < 5e-2 (error < 1e-20)
       e2 = delta*delta
-      q = 1.0_wp - e2*(0.5_wp - e2*(1.0_wp/24.0_wp - e2*(1.0_wp/720.0_wp - e2/40320.0_wp)))
+      q = 1.0_wp - e2*(0.5_wp - e2*(1.0_wp/24.0_wp - e2*(1.0_wp/720.0_wp - e2*(1.0_wp/40320.0_wp))))
       sr = delta*(1.0_wp - e2*(1.0_wp/6.0_wp - e2*(1.0_wp/120.0_wp - e2*(1.0_wp/5040.0_wp &
-           - e2/362880.0_wp))))
+           - e2*(1.0_wp/362880.0_wp)))))
       cc = pc0(j)*q - ps0(j)*sr
       ss = ps0(j)*q + pc0(j)*sr
       inv_s = 1.0_wp/ss
