@@ -110,7 +110,7 @@ subroutine hm_prop_info(model, i, name, unit, desc)
   use hm_props, only: prop_name, prop_unit, prop_desc
   implicit none
   integer, intent(in) :: model, i
-  character(len=8), intent(out) :: name
+  character(len=12), intent(out) :: name
   character(len=16), intent(out) :: unit
   character(len=80), intent(out) :: desc
   name = prop_name(model, i)
@@ -279,3 +279,12 @@ subroutine hm_mixed_step(props, nprops, ndi, nshr, ntens, nstatv, stress, statev
                   rec_dd, rec_head, &
                   rec_iter, nok, status, info)
 end subroutine hm_mixed_step
+
+!> Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal, ncoh > 1).
+subroutine hm_state_name_coh(i, ndir, ncoh, name)
+  use hm_state, only: state_name
+  implicit none
+  integer, intent(in) :: i, ndir, ncoh
+  character(len=12), intent(out) :: name
+  name = state_name(i, ndir, ncoh)
+end subroutine hm_state_name_coh

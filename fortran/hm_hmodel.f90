@@ -7,7 +7,7 @@ module hm_hmodel
                        HM_ERR_INITIAL_STRESS
   use hm_props, only: hm_params, HM_MODEL_HMICRO
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, IS_VOID, IS_FRAC_SLIDE, IS_FRAC_OPEN, IS_NSUB, &
-                      IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, block_start
+                      IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, IB_W, block_start
   use hm_directions, only: circle_directions
   use hm_substep, only: substep_count
   use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
@@ -79,8 +79,8 @@ contains
     real(wp), intent(out) :: info(4)       !! details for the message
     type(hex_params) :: hp
     real(wp) :: pn(par%ndir, 3), w(par%ndir), tk(par%ndir), l1k(par%ndir), l2k(par%ndir)
-    real(wp) :: c0, s0, p, sstar(3), err(3), s1, s2, v, vsum, ssum(3), ratio, asum, perr
-    integer :: k, it, n, ic
+    real(wp) :: c0, s0, p, sstar(3), err(3), s1, s2, v, vsum, ssum(3), ratio, asum, perr, l1, l2
+    integer :: k, it, n, ic, nh, j
     logical :: ok, side
 
     info = 0.0_wp
@@ -142,16 +142,33 @@ contains
     statev(IS_FRAC_SLIDE) = 0.0_wp
     statev(IS_FRAC_OPEN) = 0.0_wp
     statev(IS_NSUB) = 0.0_wp
-    ic = block_start(IB_COSA, n) - 1
+    ! blocks of n*ncoh hexagons; cohort 1 (the first n of each block) is the initial population
+    nh = n*par%ncoh
+    ic = block_start(IB_COSA, nh) - 1
     statev(ic + 1:ic + n) = c0
-    ic = block_start(IB_SINA, n) - 1
+    ic = block_start(IB_SINA, nh) - 1
     statev(ic + 1:ic + n) = s0
-    ic = block_start(IB_T1, n) - 1
+    ic = block_start(IB_T1, nh) - 1
     statev(ic + 1:ic + n) = tk
-    ic = block_start(IB_L1, n) - 1
+    ic = block_start(IB_L1, nh) - 1
     statev(ic + 1:ic + n) = l1k
-    ic = block_start(IB_L2, n) - 1
+    ic = block_start(IB_L2, nh) - 1
     statev(ic + 1:ic + n) = l2k
+    if (par%ncoh > 1) then
+      ! the other cohorts are empty (weight 0) and hold a sound hexagon: the virgin one
+      ! (alpha_0, both contacts just touching), so that the STATEV invariants hold
+      call birth_hexagon(par, c0, s0, l1, l2)
+      do j = 2, par%ncoh
+        statev(block_start(IB_COSA, nh) + (j - 1)*n:block_start(IB_COSA, nh) + j*n - 1) = c0
+        statev(block_start(IB_SINA, nh) + (j - 1)*n:block_start(IB_SINA, nh) + j*n - 1) = s0
+        statev(block_start(IB_T1, nh) + (j - 1)*n:block_start(IB_T1, nh) + j*n - 1) = 0.0_wp
+        statev(block_start(IB_L1, nh) + (j - 1)*n:block_start(IB_L1, nh) + j*n - 1) = l1
+        statev(block_start(IB_L2, nh) + (j - 1)*n:block_start(IB_L2, nh) + j*n - 1) = l2
+      end do
+      ic = block_start(IB_W, nh) - 1
+      statev(ic + 1:ic + n) = 1.0_wp
+      statev(ic + n + 1:ic + nh) = 0.0_wp
+    end if
     status = HM_OK
   end subroutine hmodel_init
 
@@ -196,6 +213,10 @@ contains
     integer :: n, m, k, j, i, ic, is, it, il1, il2
     logical :: ok
 
+    if (par%ncoh > 1) then
+      call hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
+      return
+    end if
     info = 0.0_wp
     sig = 0.0_wp
     ddsdde = 0.0_wp
@@ -398,6 +419,377 @@ contains
 
   end subroutine hmodel_update
 
+  !> The hexagon of a birth: opening angle alpha (cos c, sin s), both contacts just touching
+  !> (d1 = d2 = 2 rg, no force, T1 = 0): l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha)
+  !> (Eqs 15-16).
+  pure subroutine birth_hexagon(par, c, s, l1, l2)
+    type(hm_params), intent(in) :: par  !! parameters
+    real(wp), intent(in) :: c, s        !! cos, sin of the birth angle (-)
+    real(wp), intent(out) :: l1, l2     !! its length and width (length)
+    l1 = par%d0*(1.0_wp + 2.0_wp*c)
+    l2 = 2.0_wp*par%d0*s
+  end subroutine birth_hexagon
+
+  !> Update with hexagon renewal (LAMBDA_H > 0, docs/critical_state.md). Along each direction
+  !> the number of hexagons follows d omega/omega = LAMBDA_H deps_nn, integrated exactly over
+  !> the increment [choice: exponential, so that the weights depend on the total strain of a
+  !> monotonic path only, whatever the increments]:
+  !> - deps_nn < 0 (dilative): every cohort keeps the fraction exp(LAMBDA_H deps_nn) [choice:
+  !>   the prototype's, hexagons are lost whatever their state];
+  !> - deps_nn > 0 (contractive): the cohorts keep their weight and new hexagons of weight
+  !>   Omega (exp(LAMBDA_H deps_nn) - 1) are born at the end of the increment (Omega: the
+  !>   direction's total weight), both contacts just touching, T1 = 0, at the opening angle
+  !>   ALPHA_BIRTH, or (ALPHA_BIRTH = 0) at the direction's weight-mean opening angle.
+  !> Every cohort is solved as the paper model's hexagons (Eqs 9-20, sub-increments and
+  !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
+  !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
+  !> the derivatives of the weights with respect to deps_nn. The birth then enters the stored
+  !> state by merge_birth (after the stress: the stress and tangent returned are those of the
+  !> unmerged population [choice: the merge moves the Love sum by O(increment), see
+  !> docs/critical_state.md#cohorts]).
+  pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
+    type(hm_params), intent(in) :: par       !! parameters
+    real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
+    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hm_state)
+    real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
+    real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
+    integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
+    real(wp), intent(out) :: info(4)         !! failing direction for the message
+
+    type(hex_params) :: hp
+    type(hex_result) :: r
+    real(wp) :: pn(par%ndir, 3), w(par%ndir)
+    real(wp) :: cn(par%ndir*par%ncoh), sn(par%ndir*par%ncoh), tn(par%ndir*par%ncoh)
+    real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
+    logical :: opn(par%ndir*par%ncoh)
+    real(wp) :: enk(par%ndir), wb(par%ndir)
+    real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
+    real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
+    real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
+    real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
+    real(wp) :: cb, sb, l1b, l2b, vb, ab, om
+    type(love_sums) :: acc
+    real(wp) :: asum, zs(9), zt(13), rv, chk
+    integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
+    logical :: ok
+
+    info = 0.0_wp
+    sig = 0.0_wp
+    ddsdde = 0.0_wp
+    n = par%ndir
+    nc = par%ncoh
+    nh = n*nc
+    hp = hex_constants(par)
+    call circle_directions(n, pn, w)
+    m = hmodel_substeps(par, deps)
+    rm = 1.0_wp/real(m, wp)
+    tr = deps(1) + deps(2)
+    ic = block_start(IB_COSA, nh) - 1
+    is = block_start(IB_SINA, nh) - 1
+    it = block_start(IB_T1, nh) - 1
+    il1 = block_start(IB_L1, nh) - 1
+    il2 = block_start(IB_L2, nh) - 1
+    iw = block_start(IB_W, nh) - 1
+    zs = 0.0_wp
+    zt = 0.0_wp
+    wsum = 0.0_wp
+    fs = 0.0_wp
+    fo = 0.0_wp
+    do k = 1, n
+      enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
+    end do
+
+    do coh = 1, nc
+      do k0 = 1, n, CHUNK
+        nk = min(CHUNK, n - k0 + 1)
+        do k = k0, k0 + nk - 1
+          h = (coh - 1)*n + k
+          i = k - k0 + 1
+          en = enk(k)
+          et = tr - en
+          wold = statev(iw + h)
+          ! survival factor of the cohort and d log(factor)/d en
+          f = 1.0_wp
+          g = 0.0_wp
+          if (en < 0.0_wp) then
+            f = exp(par%lambda_h*en)
+            g = par%lambda_h
+          end if
+          e1 = expm_small(-en*rm)
+          e2 = expm_small(-et*rm)
+          c = statev(ic + h)
+          s = statev(is + h)
+          t = statev(it + h)
+          l1 = statev(il1 + h)
+          l2 = statev(il2 + h)
+          if (wold == 0.0_wp) then
+            ! an empty cohort: its (sound) state is kept, it adds nothing
+            cn(h) = c
+            sn(h) = s
+            tn(h) = t
+            l1n(h) = l1
+            l2n(h) = l2
+            wn(h) = 0.0_wp
+            opn(h) = .true.
+            bw(i) = 0.0_wp
+            bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
+            a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
+            ave(i) = 0.0_wp; avt(i) = 0.0_wp
+            cycle
+          end if
+          jac = 0.0_wp
+          do j = 1, m
+            l1 = l1*e1
+            l2 = l2*e2
+            zin(1, :) = e1*jac(3, :)
+            zin(1, 1) = zin(1, 1) - l1*rm
+            zin(2, :) = e2*jac(4, :)
+            zin(2, 2) = zin(2, 2) - l2*rm
+            zin(3, :) = jac(1, :)
+            zin(4, :) = jac(2, :)
+            call hex_solve(hp, l1, l2, c, s, t, r, ok)
+            if (.not. ok) then
+              status = HM_ERR_NO_CONVERGENCE
+              info(1) = real(k, wp)
+              info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+              return
+            end if
+            do i = 1, 2
+              jac(1, i) = dot_product(r%da, zin(:, i))
+              jac(2, i) = dot_product(r%dt, zin(:, i))
+            end do
+            jac(3, :) = zin(1, :)
+            jac(4, :) = zin(2, :)
+            if (j < m) then
+              fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
+              c = r%c*fix
+              s = r%s*fix
+              t = r%t
+            end if
+          end do
+          i = k - k0 + 1
+          do j = 1, 2
+            a1(j) = dot_product(r%ds1, zin(:, j))
+            a2(j) = dot_product(r%ds2, zin(:, j))
+            av(j) = dot_product(r%dv, zin(:, j))
+          end do
+          fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
+          cn(h) = r%c*fix
+          sn(h) = r%s*fix
+          tn(h) = r%t
+          l1n(h) = l1
+          l2n(h) = l2
+          wn(h) = wold*f
+          opn(h) = r%regime == REGIME_OPEN
+          bw(i) = w(k)*wn(h)
+          wsum = wsum + bw(i)
+          if (r%regime == REGIME_OPEN) then
+            fo = fo + bw(i)
+          else if (r%regime /= REGIME_STICK) then
+            fs = fs + bw(i)
+          end if
+          bs1(i) = r%s1
+          bs2(i) = r%s2
+          bv(i) = r%v
+          ! d(W v s)/d en = W (d(v s)/d en + g v s): the weight's sensitivity
+          a1e(i) = a1(1) + g*r%s1
+          a1t(i) = a1(2)
+          a2e(i) = a2(1) + g*r%s2
+          a2t(i) = a2(2)
+          ave(i) = av(1) + g*r%v
+          avt(i) = av(2)
+        end do
+        call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
+                        pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
+                        a2e, a2t, ave, avt)
+      end do
+    end do
+
+    ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
+    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb
+    do k0 = 1, n, CHUNK
+      nk = min(CHUNK, n - k0 + 1)
+      do k = k0, k0 + nk - 1
+        i = k - k0 + 1
+        en = enk(k)
+        wb(k) = 0.0_wp
+        bw(i) = 0.0_wp
+        bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
+        a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
+        ave(i) = 0.0_wp; avt(i) = 0.0_wp
+        if (.not. en > 0.0_wp) cycle
+        call birth_angle(par, cn, sn, statev(iw + 1:iw + nh), k, cb, sb)
+        call birth_hexagon(par, cb, sb, l1b, l2b)
+        vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+        om = 0.0_wp
+        do coh = 1, nc
+          om = om + statev(iw + (coh - 1)*n + k)
+        end do
+        wb(k) = om*(exp(par%lambda_h*en) - 1.0_wp)
+        bw(i) = w(k)
+        bv(i) = wb(k)*vb
+        ave(i) = om*par%lambda_h*exp(par%lambda_h*en)*vb
+        wsum = wsum + w(k)*wb(k)
+      end do
+      call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
+                      pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
+                      a2e, a2t, ave, avt)
+    end do
+
+    acc%sdev = zs(1:3)
+    acc%s2sum = zs(4)
+    acc%vsum = zs(5)
+    acc%vvec = zs(6:8)
+    acc%vt = zs(9)
+    acc%bmat(1, 1) = zt(1)
+    acc%bmat(2, 1) = zt(2)
+    acc%bmat(3, 1) = zt(3)
+    acc%bmat(2, 2) = zt(4)
+    acc%bmat(3, 2) = zt(5)
+    acc%bmat(3, 3) = zt(6)
+    acc%cvec = zt(7:9)
+    acc%evec = zt(10:12)
+    acc%a22 = zt(13)
+    acc%bmat(1, 2) = acc%bmat(2, 1)
+    acc%bmat(1, 3) = acc%bmat(3, 1)
+    acc%bmat(2, 3) = acc%bmat(3, 2)
+    if (.not. (acc%vsum > 0.0_wp .and. wsum > 0.0_wp)) then
+      status = HM_ERR_NO_CONVERGENCE
+      return
+    end if
+    rv = 1.0_wp/acc%vsum
+    sig = (acc%sdev + [acc%s2sum, acc%s2sum, 0.0_wp])*rv
+    asum = acc%vsum/hp%h
+    do i = 1, 3
+      ddsdde(:, i) = acc%bmat(:, i) + acc%evec(i)*[1.0_wp, 1.0_wp, 0.0_wp] - sig*acc%vvec(i)
+    end do
+    do i = 1, 2
+      ddsdde(:, i) = ddsdde(:, i) + acc%cvec + acc%a22*[1.0_wp, 1.0_wp, 0.0_wp] - sig*acc%vt
+    end do
+    ddsdde = ddsdde*rv
+
+    ! the births enter the stored state
+    do k = 1, n
+      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), opn, cn, sn, tn, l1n, l2n, wn)
+    end do
+
+    chk = asum + wsum + sum(sig) + sum(ddsdde) + sum(cn) + sum(sn) + sum(tn) + sum(l1n) &
+          + sum(l2n) + sum(wn)
+    if (.not. finite(chk)) then
+      status = HM_ERR_NO_CONVERGENCE
+      info = 0.0_wp
+      sig = 0.0_wp
+      ddsdde = 0.0_wp
+      return
+    end if
+
+    statev(ic + 1:ic + nh) = cn
+    statev(is + 1:is + nh) = sn
+    statev(it + 1:it + nh) = tn
+    statev(il1 + 1:il1 + nh) = l1n
+    statev(il2 + 1:il2 + nh) = l2n
+    statev(iw + 1:iw + nh) = wn
+    ! void ratio: the number-weighted mean hexagon area (Eq. 24 generalised)
+    statev(IS_VOID) = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
+    statev(IS_FRAC_SLIDE) = min(1.0_wp, fs/wsum)
+    statev(IS_FRAC_OPEN) = min(1.0_wp, fo/wsum)
+    statev(IS_NSUB) = real(m, wp)
+    status = HM_OK
+  end subroutine hmodel_update_renew
+
+  !> Opening angle of the hexagons born along direction k: ALPHA_BIRTH, or (ALPHA_BIRTH = 0)
+  !> the weight-mean opening angle of the direction's cohorts after the increment [choice:
+  !> new hexagons take the shape the direction has, the prototype's "current alpha" rule].
+  pure subroutine birth_angle(par, cn, sn, wts, k, cb, sb)
+    type(hm_params), intent(in) :: par         !! parameters
+    real(wp), intent(in) :: cn(:), sn(:)       !! cos, sin of every hexagon (cohort-major)
+    real(wp), intent(in) :: wts(:)             !! cohort weights at the start of the increment
+    integer, intent(in) :: k                   !! direction
+    real(wp), intent(out) :: cb, sb            !! cos, sin of the birth angle
+    real(wp) :: a, ws
+    integer :: coh, h
+    if (par%alpha_birth > 0.0_wp) then
+      cb = cos(par%alpha_birth)
+      sb = sin(par%alpha_birth)
+      return
+    end if
+    a = 0.0_wp
+    ws = 0.0_wp
+    do coh = 1, par%ncoh
+      h = (coh - 1)*par%ndir + k
+      a = a + wts(h)*atan2(sn(h), cn(h))
+      ws = ws + wts(h)
+    end do
+    a = a/ws
+    cb = cos(a)
+    sb = sin(a)
+  end subroutine birth_angle
+
+  !> The births of weight wb along direction k enter the stored state. Three cohorts per
+  !> direction [choice, docs/critical_state.md#cohorts]: 1 the initial population, 2 the renewed
+  !> hexagons that carry force, 3 the renewed hexagons that have opened (carry nothing). The
+  !> merge rule when full [choice: never average a closed hexagon with an open one, since the
+  !> forces are not linear across opening (a mean of an overlap and a gap is a gap: the force
+  !> of the closed one would be lost)]:
+  !> - cohort 2 open after the increment: it joins cohort 3 (if cohort 3 is open or empty),
+  !>   or the two swap (cohort 3 closed again);
+  !> - the births join cohort 2 (or fill it, when empty).
+  !> A merge (merge_hex): weights add; opening angle, branch lengths d1, d2 and T1 are the
+  !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
+  !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
+  !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
+  pure subroutine merge_birth(par, k, wb, opn, cn, sn, tn, l1n, l2n, wn)
+    type(hm_params), intent(in) :: par     !! parameters
+    integer, intent(in) :: k               !! direction
+    real(wp), intent(in) :: wb             !! weight of the births (-)
+    logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
+    real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
+    real(wp) :: cb, sb, l1b, l2b, x(6)
+    integer :: h2, h3
+    h2 = par%ndir + k
+    h3 = 2*par%ndir + k
+    if (wn(h2) > 0.0_wp .and. opn(h2)) then
+      if (wn(h3) == 0.0_wp .or. opn(h3)) then
+        call merge_hex(wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), &
+                       wn(h3), cn(h3), sn(h3), tn(h3), l1n(h3), l2n(h3))
+        wn(h2) = 0.0_wp
+      else
+        x = [cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), wn(h2)]
+        cn(h2) = cn(h3); sn(h2) = sn(h3); tn(h2) = tn(h3)
+        l1n(h2) = l1n(h3); l2n(h2) = l2n(h3); wn(h2) = wn(h3)
+        cn(h3) = x(1); sn(h3) = x(2); tn(h3) = x(3)
+        l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
+      end if
+    end if
+    call birth_angle(par, cn, sn, wn, k, cb, sb)
+    call birth_hexagon(par, cb, sb, l1b, l2b)
+    call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
+                   l2n(h2))
+  end subroutine merge_birth
+
+  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
+  !> (wb = 0) becomes a.
+  pure subroutine merge_hex(wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b)
+    real(wp), intent(in) :: wa, ca, sa, ta, l1a, l2a   !! hexagon a: weight, cos, sin, T1, l1, l2
+    real(wp), intent(inout) :: wb, cb, sb, tb, l1b, l2b  !! hexagon b, the result
+    real(wp) :: wt, a, d1, d2
+    if (.not. wa > 0.0_wp) return
+    if (wb == 0.0_wp) then
+      wb = wa; cb = ca; sb = sa; tb = ta; l1b = l1a; l2b = l2a
+      return
+    end if
+    wt = wa + wb
+    a = (wa*atan2(sa, ca) + wb*atan2(sb, cb))/wt
+    d1 = (wa*0.5_wp*l2a/sa + wb*0.5_wp*l2b/sb)/wt
+    d2 = (wa*(l1a - l2a*ca/sa) + wb*(l1b - l2b*cb/sb))/wt
+    tb = (wa*ta + wb*tb)/wt
+    cb = cos(a)
+    sb = sin(a)
+    l2b = 2.0_wp*d1*sb
+    l1b = d2 + 2.0_wp*d1*cb
+    wb = wt
+  end subroutine merge_hex
+
   !> Add a batch of nk hexagons to the running sums of the Love average and of its tangent
   !> (Eq. 21), in direction order, with t(x)t = I - n(x)n, I = (1, 1, 0):
   !> sum w [s1 nn + s2 tt] = sum w (s1 - s2) nn + sum w s2 I, and likewise for the tangent.
@@ -461,6 +853,7 @@ contains
 
 
 
+  !> With renewal (NCOH > 1) the fabric reported is that of cohort 1 (the initial population).
   !> Per-direction fabric of a state: angle of n, opening angle, forces, branch lengths,
   !> contact regime and hexagon void ratio (Eq. 24 generalised to d1, d2 /= 2 rg).
   pure subroutine hmodel_fabric(par, statev, theta, alpha, n1, t1, n2, d1, d2, regime, e)
@@ -477,11 +870,11 @@ contains
     n = par%ndir
     do k = 1, n
       theta(k) = pi*real(k - 1, wp)/real(n, wp)
-      c = statev(block_start(IB_COSA, n) + k - 1)
-      s = statev(block_start(IB_SINA, n) + k - 1)
-      t1(k) = statev(block_start(IB_T1, n) + k - 1)
-      l1 = statev(block_start(IB_L1, n) + k - 1)
-      l2 = statev(block_start(IB_L2, n) + k - 1)
+      c = statev(block_start(IB_COSA, n*par%ncoh) + k - 1)
+      s = statev(block_start(IB_SINA, n*par%ncoh) + k - 1)
+      t1(k) = statev(block_start(IB_T1, n*par%ncoh) + k - 1)
+      l1 = statev(block_start(IB_L1, n*par%ncoh) + k - 1)
+      l2 = statev(block_start(IB_L2, n*par%ncoh) + k - 1)
       alpha(k) = atan2(s, c)
       d1(k) = 0.5_wp*l2/s
       d2(k) = l1 - 2.0_wp*d1(k)*c

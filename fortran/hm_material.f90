@@ -6,10 +6,10 @@ module hm_material
   use hm_kinds, only: wp, deg, finite
   use hm_status
   use hm_props, only: hm_params, params_from_props, prop_name, nprops_of_model, HM_MODEL_HMICRO, &
-                      NPROPS_HMICRO, IP_NDIR, PROP_NAME_LEN, md_params, md_params_from_props, &
+                      NPROPS_HMICRO, NPROPS_HMICRO_MIN, IP_NDIR, PROP_NAME_LEN, md_params, md_params_from_props, &
                       model_of_props, HM_MODEL_MICRODIR, NPROPS_MICRODIR, JP_NDIR, JP_THETA_E, &
                       IP_DE_SUB, IP_DE_MAX, JP_DE_SUB, JP_DE_MAX, de_sub_min_for, DE_MAX_MIN, &
-                      DE_MAX_MAX, IP_KN, IP_KT, IP_RG, JP_KN, JP_KT, JP_DENS
+                      DE_MAX_MAX, IP_KN, IP_KT, IP_RG, IP_LAMBDA_H, IP_ALPHA_BIRTH, JP_KN, JP_KT, JP_DENS
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, nstatv_hmicro, nstatv_microdir, &
                       hmodel_state_ok, microdir_state_ok, state_name, md_state_name
   use hm_hmodel, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio, &
@@ -51,7 +51,7 @@ contains
       return
     end if
     call checked_params(props, par, status, info)
-    if (status == HM_OK) nstatv = nstatv_hmicro(par%ndir)
+    if (status == HM_OK) nstatv = nstatv_hmicro(par%ndir, par%ncoh)
   end subroutine material_nstatv
 
   pure subroutine checked_md_params(props, par, status, info)
@@ -71,7 +71,7 @@ contains
     real(wp), intent(out) :: info(4)
     integer :: bad
     call params_from_props(props, par, status, bad)
-    info = params_info(props, status, bad, NPROPS_HMICRO)
+    info = params_info(props, status, bad, NPROPS_HMICRO_MIN)
   end subroutine checked_params
 
   !> The checks every model makes before an update, in this order: enough STATEV, a finite
@@ -256,7 +256,7 @@ contains
     call checked_params(props, par, status, info)
     if (status /= HM_OK) return
 
-    need = nstatv_hmicro(par%ndir)
+    need = nstatv_hmicro(par%ndir, par%ncoh)
     d2 = deps([1, 2, 4])
     emax = 0.0_wp
     if (all(finite(deps))) then
@@ -293,7 +293,8 @@ contains
       end if
       call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
     else
-      bad = hmodel_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp))
+      bad = hmodel_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
+                            par%ncoh)
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
@@ -657,6 +658,10 @@ contains
       txt = 'must be 0 (the default, 0.05) or in ['//num(DE_MAX_MIN)//', '//num(DE_MAX_MAX)//']'
     case (8)
       txt = 'must be finite and >= 0'
+    case (IP_LAMBDA_H)
+      txt = 'must be in [0, 1000] (0: no hexagon renewal, the paper model)'
+    case (IP_ALPHA_BIRTH)
+      txt = 'must be 0 (new hexagons take the direction''s mean angle) or in (0, 90) deg'
     case default
       txt = 'must be finite'
     end select

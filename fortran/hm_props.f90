@@ -14,6 +14,11 @@
 !> | 8     | P0      | stress         | initial isotropic pressure (used if STRESS = 0)      | >= 0             |
 !> | 9     | DE_SUB  | -              | largest strain sub-increment (0: default 1e-2)       | 0, >= DE_MAX/1e4 |
 !> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
+!> | 11    | LAMBDA_H| -              | hexagon renewal rate (0: off, the paper model)       | [0, 1000]        |
+!> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: the direction's)   | 0, (0, 90)       |
+!>
+!> PROPS 11 and 12 are optional [choice: decks written for the paper model keep working]: a
+!> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md).
 !>
 !> Microdirectional model (MODEL = 2), 3D (paper section 2, docs/microdir.md). Any consistent
 !> unit system:
@@ -45,8 +50,16 @@ module hm_props
   integer, parameter, public :: HM_MODEL_MICRODIR = 2 !! microdirectional model (3D)
 
   integer, parameter, public :: IP_MODEL = 1, IP_KN = 2, IP_KT = 3, IP_PHI_G = 4, IP_ALPHA0 = 5, &
-                                IP_RG = 6, IP_NDIR = 7, IP_P0 = 8, IP_DE_SUB = 9, IP_DE_MAX = 10
-  integer, parameter, public :: NPROPS_HMICRO = 10    !! PROPS entries the H-model reads
+                                IP_RG = 6, IP_NDIR = 7, IP_P0 = 8, IP_DE_SUB = 9, IP_DE_MAX = 10, &
+                                IP_LAMBDA_H = 11, IP_ALPHA_BIRTH = 12
+  integer, parameter, public :: NPROPS_HMICRO = 12    !! PROPS entries the H-model reads
+  !> PROPS entries the H-model needs: the renewal entries 11, 12 may be left out (LAMBDA_H = 0)
+  integer, parameter, public :: NPROPS_HMICRO_MIN = 10
+  !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
+  !> the renewed hexagons that carry force, those that have opened (hm_hmodel:merge_birth);
+  !> the renewed cohorts are empty in dilative directions, so a call costs about twice the
+  !> paper model's, docs/critical_state.md#cohorts]
+  integer, parameter, public :: NCOH_RENEW = 3
   integer, parameter, public :: NDIR_MAX = 720       !! largest direction count accepted
 
   real(wp), parameter, public :: DE_SUB_DEFAULT = 1.0e-2_wp  !! default largest sub-increment
@@ -56,7 +69,7 @@ module hm_props
   !> is not a small-strain increment
   real(wp), parameter, public :: DE_MAX_MIN = 1.0e-6_wp, DE_MAX_MAX = 1.0_wp
 
-  integer, parameter, public :: PROP_NAME_LEN = 8, PROP_UNIT_LEN = 16, PROP_DESC_LEN = 80
+  integer, parameter, public :: PROP_NAME_LEN = 12, PROP_UNIT_LEN = 16, PROP_DESC_LEN = 80
 
   ! Microdirectional model (MODEL = 2)
   integer, parameter, public :: JP_MODEL = 1, JP_KN = 2, JP_KT = 3, JP_PHI_G = 4, JP_THETA_E = 5, &
@@ -88,9 +101,10 @@ module hm_props
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1']
 
   character(len=PROP_NAME_LEN), parameter :: hm_names(NPROPS_HMICRO) = [character(len=PROP_NAME_LEN) :: &
-       'MODEL', 'KN', 'KT', 'PHI_G', 'ALPHA0', 'RG', 'NDIR', 'P0', 'DE_SUB', 'DE_MAX']
+       'MODEL', 'KN', 'KT', 'PHI_G', 'ALPHA0', 'RG', 'NDIR', 'P0', 'DE_SUB', 'DE_MAX', &
+       'LAMBDA_H', 'ALPHA_BIRTH']
   character(len=PROP_UNIT_LEN), parameter :: hm_units(NPROPS_HMICRO) = [character(len=PROP_UNIT_LEN) :: &
-       '-', 'force/length', 'force/length', 'deg', 'deg', 'length', '-', 'stress', '-', '-']
+       '-', 'force/length', 'force/length', 'deg', 'deg', 'length', '-', 'stress', '-', '-', '-', 'deg']
   character(len=PROP_DESC_LEN), parameter :: hm_descs(NPROPS_HMICRO) = [character(len=PROP_DESC_LEN) :: &
        'model id: 1 = H-microdirectional (2D, plane strain)', &
        'normal contact stiffness k_n (Eqs 17-18), > 0', &
@@ -101,7 +115,9 @@ module hm_props
        'number of hexagon directions over [0, pi), 4 to 720', &
        'initial isotropic pressure, compression positive (used if STRESS = 0), >= 0', &
        'largest strain sub-increment, 0 selects the default 1e-2; at least DE_MAX/10000', &
-       'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1']
+       'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
+       'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
+       'opening angle of new hexagons, in (0, 90); 0: the direction''s mean angle']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hm_params
@@ -117,6 +133,9 @@ module hm_props
     real(wp) :: p0 = 0.0_wp       !! initial isotropic pressure (stress)
     real(wp) :: de_sub = 0.0_wp   !! largest sub-increment (-)
     real(wp) :: de_max = 0.0_wp   !! largest accepted increment (-)
+    real(wp) :: lambda_h = 0.0_wp !! hexagon renewal rate (-), 0: off
+    real(wp) :: alpha_birth = 0.0_wp !! opening angle of new hexagons (rad), 0: the direction's
+    integer :: ncoh = 1           !! cohorts per direction: 1 (no renewal) or NCOH_RENEW
   end type hm_params
 
   !> Validated parameters of the microdirectional model, in the kernel's units.
@@ -190,10 +209,22 @@ contains
     type(hm_params), intent(out) :: par     !! validated parameters
     integer, intent(out) :: status          !! HM_OK or an HM_ERR_* code
     integer, intent(out) :: bad             !! offending PROPS index (0 if none)
-    real(wp) :: x
+    real(wp) :: x, lam, ab
+    integer :: i
 
-    call check_model_props(props, HM_MODEL_HMICRO, NPROPS_HMICRO, status, bad)
+    call check_model_props(props, HM_MODEL_HMICRO, NPROPS_HMICRO_MIN, status, bad)
     if (status /= HM_OK) return
+    do i = NPROPS_HMICRO_MIN + 1, min(size(props), NPROPS_HMICRO)
+      if (.not. finite(props(i))) then
+        status = HM_ERR_BAD_PARAMETER
+        bad = i
+        return
+      end if
+    end do
+    lam = 0.0_wp
+    ab = 0.0_wp
+    if (size(props) >= IP_LAMBDA_H) lam = props(IP_LAMBDA_H)
+    if (size(props) >= IP_ALPHA_BIRTH) ab = props(IP_ALPHA_BIRTH)
 
     status = HM_ERR_BAD_PARAMETER
     par%model = HM_MODEL_HMICRO
@@ -210,9 +241,15 @@ contains
     bad = IP_DE_MAX; if (.not. de_max_ok(props(IP_DE_MAX))) return
     bad = IP_DE_SUB
     if (.not. substeps_ok(props(IP_DE_SUB), DE_SUB_DEFAULT, props(IP_DE_MAX))) return
+    bad = IP_LAMBDA_H;    if (.not. (lam >= 0.0_wp .and. lam <= LAMBDA_MAX)) return
+    bad = IP_ALPHA_BIRTH; if (.not. (ab >= 0.0_wp .and. ab < 90.0_wp)) return
     bad = 0
     status = HM_OK
 
+    par%lambda_h = lam
+    par%alpha_birth = ab*deg
+    par%ncoh = 1
+    if (lam > 0.0_wp) par%ncoh = NCOH_RENEW
     par%kn = props(IP_KN)
     par%kt = props(IP_KT)
     par%mu = tan(props(IP_PHI_G)*deg)

@@ -18,6 +18,14 @@
 !> | 8 + 3*NDIR .. 7+4*NDIR | L1_k        | length | hexagon length l1 along n (Eq. 15)             |
 !> | 8 + 4*NDIR .. 7+5*NDIR | L2_k        | length | hexagon width l2 along t (Eq. 16)              |
 !>
+!> With hexagon renewal on (LAMBDA_H > 0, docs/critical_state.md) every direction holds
+!> NCOH = NCOH_RENEW cohorts of hexagons: the five blocks hold NCOH*NDIR values each, cohort
+!> by cohort (entry (c - 1)*NDIR + k of a block is cohort c of direction k), and a sixth
+!> block W_c_k of NCOH*NDIR cohort weights follows (the number of hexagons of the cohort
+!> relative to the initial number along that direction; cohort 1 starts at 1, the others at 0):
+!> NSTATV = 7 + 6*NCOH*NDIR. With LAMBDA_H = 0, NCOH = 1 and there is no weight block:
+!> NSTATV = 7 + 5*NDIR, the paper model's layout unchanged.
+!>
 !> The normal forces are not stored: N1 = kn (2 rg - d1), N2 = kn (2 rg - d2) with
 !> d1 = l2/(2 sin alpha), d2 = l1 - 2 d1 cos alpha (Eqs 15-18, overlaps tracked exactly).
 !>
@@ -49,13 +57,14 @@ module hm_state
   integer, parameter, public :: NHEADER_HMICRO = 7     !! header length of the H-model state
   integer, parameter, public :: NBLOCK_HMICRO = 5      !! per-direction blocks of the H-model
   integer, parameter, public :: IB_COSA = 0, IB_SINA = 1, IB_T1 = 2, IB_L1 = 3, IB_L2 = 4
+  integer, parameter, public :: IB_W = 5               !! cohort weights (renewal only)
   integer, parameter, public :: STATE_NAME_LEN = 12
 
   character(len=STATE_NAME_LEN), parameter :: header_names(NHEADER_HMICRO) = &
        [character(len=STATE_NAME_LEN) :: 'INIT', 'MODEL', 'NDIR', 'VOID_RATIO', 'FRAC_SLIDE', &
         'FRAC_OPEN', 'NSUB']
-  character(len=4), parameter :: block_names(0:NBLOCK_HMICRO - 1) = &
-       [character(len=4) :: 'COSA', 'SINA', 'T1', 'L1', 'L2']
+  character(len=4), parameter :: block_names(0:NBLOCK_HMICRO) = &
+       [character(len=4) :: 'COSA', 'SINA', 'T1', 'L1', 'L2', 'W']
 
   integer, parameter, public :: JS_NCONT = 4, JS_FRAC_SLIDE = 5, JS_FRAC_OPEN = 6, JS_NSUB = 7, &
                                 JS_FRAC_CONE = 8, JS_EPS = 9, JS_AXIS = 15, JS_HAS_CONE = 18
@@ -80,10 +89,19 @@ module hm_state
 
 contains
 
-  !> Number of state variables the H-model needs for `ndir` directions.
-  pure integer function nstatv_hmicro(ndir)
-    integer, intent(in) :: ndir  !! number of directions
-    nstatv_hmicro = NHEADER_HMICRO + NBLOCK_HMICRO*ndir
+  !> Number of state variables the H-model needs for `ndir` directions and `ncoh` cohorts
+  !> per direction (1, the default: no renewal, no weight block).
+  pure integer function nstatv_hmicro(ndir, ncoh)
+    integer, intent(in) :: ndir            !! number of directions
+    integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
+    integer :: nc
+    nc = 1
+    if (present(ncoh)) nc = ncoh
+    if (nc <= 1) then
+      nstatv_hmicro = NHEADER_HMICRO + NBLOCK_HMICRO*ndir
+    else
+      nstatv_hmicro = NHEADER_HMICRO + (NBLOCK_HMICRO + 1)*nc*ndir
+    end if
   end function nstatv_hmicro
 
   !> First STATEV index of block `ib` (IB_COSA ... IB_L2).
@@ -93,12 +111,32 @@ contains
     block_start = NHEADER_HMICRO + ib*ndir + 1
   end function block_start
 
-  !> Name of STATEV(i) for `ndir` directions, e.g. 'VOID_RATIO' or 'T1_017'.
-  pure function state_name(i, ndir) result(name)
+  !> Name of STATEV(i) for `ndir` directions, e.g. 'VOID_RATIO' or 'T1_017'; with `ncoh` > 1
+  !> cohorts (renewal) 'T1_2_017' is T1 of cohort 2 of direction 17, 'W_1_017' its weight.
+  pure function state_name(i, ndir, ncoh) result(name)
     integer, intent(in) :: i     !! STATEV index
     integer, intent(in) :: ndir  !! number of directions
+    integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
     character(len=STATE_NAME_LEN) :: name
-    name = layout_name(i, ndir, header_names, block_names)
+    integer :: nc, ib, j, c, k
+    character(len=6) :: num
+    nc = 1
+    if (present(ncoh)) nc = ncoh
+    if (nc <= 1) then
+      name = layout_name(i, ndir, header_names, block_names(0:NBLOCK_HMICRO - 1))
+      return
+    end if
+    name = ''
+    if (i >= 1 .and. i <= NHEADER_HMICRO) then
+      name = header_names(i)
+    else if (i > NHEADER_HMICRO .and. i <= nstatv_hmicro(ndir, nc)) then
+      ib = (i - NHEADER_HMICRO - 1)/(nc*ndir)
+      j = i - NHEADER_HMICRO - ib*nc*ndir
+      c = (j - 1)/ndir + 1
+      k = j - (c - 1)*ndir
+      write (num, '(i4.3)') k
+      name = trim(block_names(ib))//'_'//achar(48 + min(c, 9))//'_'//adjustl(num)
+    end if
   end function state_name
 
   !> Name of STATEV(i) in a layout of a header and blocks of ndir entries each.
@@ -160,13 +198,38 @@ contains
   !> [0, 1].
   !> Zeroed blocks, blocks laid out for another NDIR under a valid header, NaN and Inf fail.
   !> Returns the first bad STATEV index, 0 when the state is sound.
-  pure integer function hmodel_state_ok(statev, ndir, tmax) result(bad)
+  !> With `ncoh` > 1 cohorts (renewal) the checks run over every cohort, and the weights are
+  !> checked too: each finite and >= 0, those of every direction summing to > 0.
+  pure integer function hmodel_state_ok(statev, ndir0, tmax, ncoh) result(bad)
     real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_hmicro(ndir) entries
-    integer, intent(in) :: ndir        !! number of directions
+    integer, intent(in) :: ndir0       !! number of directions
     real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
-    integer :: k, ic, is, it, i1, i2, nbad
-    real(wp) :: c, s
+    integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
+    integer :: k, ic, is, it, i1, i2, nbad, ndir, nc, iw, c0
+    real(wp) :: c, s, ws
     bad = 0
+    nc = 1
+    if (present(ncoh)) nc = ncoh
+    ! the blocks hold nc*ndir0 hexagons each (hm_state layout)
+    ndir = ndir0*max(nc, 1)
+    if (nc > 1) then
+      iw = block_start(IB_W, ndir) - 1
+      do k = 1, ndir0
+        ws = 0.0_wp
+        do c0 = 0, nc - 1
+          if (.not. (statev(iw + c0*ndir0 + k) >= 0.0_wp .and. &
+                     statev(iw + c0*ndir0 + k) <= huge(1.0_wp))) then
+            bad = iw + c0*ndir0 + k
+            return
+          end if
+          ws = ws + statev(iw + c0*ndir0 + k)
+        end do
+        if (.not. ws > 0.0_wp) then
+          bad = iw + k
+          return
+        end if
+      end do
+    end if
     ic = block_start(IB_COSA, ndir) - 1
     is = block_start(IB_SINA, ndir) - 1
     it = block_start(IB_T1, ndir) - 1

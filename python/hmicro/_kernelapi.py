@@ -50,6 +50,11 @@ def prop_table(model: int) -> list[tuple[str, str, str]]:
     return rows
 
 
+def state_name_coh(i: int, ndir: int, ncoh: int) -> str:
+    """Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal)."""
+    return _str(_kernel.hm_state_name_coh(i, ndir, ncoh))
+
+
 def state_name(i: int, ndir: int, model: int = 1) -> str:
     """Name of STATEV(i) (1-based) of a model for ndir directions."""
     return _str(_kernel.hm_state_name_model(model, i, ndir))

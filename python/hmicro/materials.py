@@ -39,10 +39,17 @@ class HModel:
         Largest strain sub-increment inside one call (0: kernel default 1e-2).
     de_max : float
         Largest strain increment accepted (larger: cutback); 0: kernel default 0.05.
+    lambda_h : float
+        Hexagon renewal rate (beyond the paper, docs/critical_state.md): along each direction
+        d omega/omega = lambda_h deps_nn. 0 (the default) is the paper model.
+    alpha_birth : float
+        Opening angle (deg) of the hexagons born in contractive directions when lambda_h > 0;
+        0: the direction's mean opening angle.
 
     Notes
     -----
     Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
+    With ``lambda_h = alpha_birth = 0`` PROPS has the paper model's 10 entries.
     """
 
     kn: float
@@ -54,6 +61,8 @@ class HModel:
     p0: float = 0.0
     de_sub: float = 0.0
     de_max: float = 0.0
+    lambda_h: float = 0.0
+    alpha_birth: float = 0.0
     _nstatv: int = field(init=False, repr=False, compare=False)
 
     model = MODEL_HMICRO
@@ -79,8 +88,17 @@ class HModel:
     @property
     def props(self) -> np.ndarray:
         """PROPS vector for the UMAT (see :meth:`prop_names`)."""
-        return np.array([self.model, self.kn, self.kt, self.phi_g, self.alpha0, self.rg,
-                         self.ndir, self.p0, self.de_sub, self.de_max], dtype=np.float64)
+        base = [self.model, self.kn, self.kt, self.phi_g, self.alpha0, self.rg,
+                self.ndir, self.p0, self.de_sub, self.de_max]
+        # the paper model keeps its 10 entries (decks unchanged); renewal adds PROPS 11, 12
+        if self.lambda_h != 0 or self.alpha_birth != 0:
+            base += [self.lambda_h, self.alpha_birth]
+        return np.array(base, dtype=np.float64)
+
+    @property
+    def ncoh(self) -> int:
+        """Cohorts of hexagons per direction in STATEV (1 without renewal)."""
+        return 1 if self.nstatv == 7 + 5*self.ndir else (self.nstatv - 7)//(6*self.ndir)
 
     @property
     def nstatv(self) -> int:
@@ -99,6 +117,8 @@ class HModel:
     @property
     def statev_names(self) -> list[str]:
         """Names of the state variables, from the kernel."""
+        if self.ncoh > 1:
+            return [K.state_name_coh(i, self.ndir, self.ncoh) for i in range(1, self.nstatv + 1)]
         return [K.state_name(i, self.ndir) for i in range(1, self.nstatv + 1)]
 
     def alpha0_range(self) -> tuple[float, float]:
