@@ -439,7 +439,7 @@ contains
   !> - deps_nn > 0 (contractive): the cohorts keep their weight and new hexagons of weight
   !>   Omega (exp(LAMBDA_H deps_nn) - 1) are born at the end of the increment (Omega: the
   !>   direction's total weight), both contacts just touching, T1 = 0, at the opening angle
-  !>   ALPHA_BIRTH, or (ALPHA_BIRTH = 0) at the direction's weight-mean opening angle.
+  !>   of birth_angle (ALPHA_BIRTH, or from the void ratio when ALPHA_BIRTH = 0).
   !> Every cohort is solved as the paper model's hexagons (Eqs 9-20, sub-increments and
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
@@ -467,7 +467,7 @@ contains
     real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
-    real(wp) :: cb, sb, l1b, l2b, vb, ab, om
+    real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
@@ -498,6 +498,7 @@ contains
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
     end do
+    eb = closed_void_ratio(par, statev, w)
 
     do coh = 1, nc
       do k0 = 1, n, CHUNK
@@ -618,7 +619,7 @@ contains
         a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
         ave(i) = 0.0_wp; avt(i) = 0.0_wp
         if (.not. en > 0.0_wp) cycle
-        call birth_angle(par, cn, sn, statev(iw + 1:iw + nh), k, cb, sb)
+        call birth_angle(par, eb, cb, sb)
         call birth_hexagon(par, cb, sb, l1b, l2b)
         vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
         om = 0.0_wp
@@ -670,7 +671,8 @@ contains
 
     ! the births enter the stored state
     do k = 1, n
-      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), opn, cn, sn, tn, l1n, l2n, wn)
+      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), eb, opn, cn, sn, tn, &
+                                           l1n, l2n, wn)
     end do
 
     chk = asum + wsum + sum(sig) + sum(ddsdde) + sum(cn) + sum(sn) + sum(tn) + sum(l1n) &
@@ -697,30 +699,78 @@ contains
     status = HM_OK
   end subroutine hmodel_update_renew
 
-  !> Opening angle of the hexagons born along direction k: ALPHA_BIRTH, or (ALPHA_BIRTH = 0)
-  !> the weight-mean opening angle of the direction's cohorts after the increment [choice:
-  !> new hexagons take the shape the direction has, the prototype's "current alpha" rule].
-  pure subroutine birth_angle(par, cn, sn, wts, k, cb, sb)
+  !> Void ratio of the hexagons that carry force (both contacts closed or contact 2 open with
+  !> contact 1 closed: N1 > 0 or N2 > 0), weighted by w_k W_ck, in the state at the start of the
+  !> increment (Eq. 24 generalised); the void ratio of all hexagons if none carries force.
+  !> [choice: the open hexagons are a mechanism whose area follows the rule for open hexagons,
+  !> not the packing; the load-bearing skeleton is the packing new contacts form in]
+  pure real(wp) function closed_void_ratio(par, statev, w) result(e)
+    type(hm_params), intent(in) :: par  !! parameters
+    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in) :: w(:)        !! direction weights (-)
+    real(wp) :: c, s, l1, l2, d1, d2, x, asum, wsum
+    integer :: k, coh, h, nh
+    nh = par%ndir*par%ncoh
+    asum = 0.0_wp
+    wsum = 0.0_wp
+    do coh = 1, par%ncoh
+      do k = 1, par%ndir
+        h = (coh - 1)*par%ndir + k
+        c = statev(block_start(IB_COSA, nh) + h - 1)
+        s = statev(block_start(IB_SINA, nh) + h - 1)
+        l1 = statev(block_start(IB_L1, nh) + h - 1)
+        l2 = statev(block_start(IB_L2, nh) + h - 1)
+        d1 = 0.5_wp*l2/s
+        d2 = l1 - 2.0_wp*d1*c
+        if (.not. (d1 < par%d0 .or. d2 < par%d0)) cycle
+        x = w(k)*statev(block_start(IB_W, nh) + h - 1)
+        asum = asum + x*0.5_wp*l2*(l1 + d2)
+        wsum = wsum + x
+      end do
+    end do
+    if (wsum > 0.0_wp) then
+      e = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
+    else
+      e = statev(IS_VOID)
+    end if
+  end function closed_void_ratio
+
+  !> Opening angle of the hexagons born: ALPHA_BIRTH, or (ALPHA_BIRTH = 0) the angle at which
+  !> a just-touching hexagon has the mean area of the hexagons that carry force, i.e. their
+  !> void ratio e (closed_void_ratio) [choice, docs/critical_state.md#rules: new contacts
+  !> form in the packing as it is, so a new hexagon is as dense as the load-bearing skeleton]:
+  !> area 2 d0^2 sin(a)(1 + cos(a)) = 2 pi rg^2 (1 + e), i.e. sin(a)(1 + cos(a)) = pi (1 + e)/4,
+  !> solved on (0, 60] deg where the left side increases; a looser e than the just-touching
+  !> hexagon at 60 deg allows (e > 0.654) gives 60 deg, a denser one than at 20 deg gives 20 deg.
+  pure subroutine birth_angle(par, e, cb, sb)
     type(hm_params), intent(in) :: par         !! parameters
-    real(wp), intent(in) :: cn(:), sn(:)       !! cos, sin of every hexagon (cohort-major)
-    real(wp), intent(in) :: wts(:)             !! cohort weights at the start of the increment
-    integer, intent(in) :: k                   !! direction
+    real(wp), intent(in) :: e                  !! void ratio at the start of the increment (-)
     real(wp), intent(out) :: cb, sb            !! cos, sin of the birth angle
-    real(wp) :: a, ws
-    integer :: coh, h
+    real(wp) :: lo, hi, a, y
+    integer :: it
     if (par%alpha_birth > 0.0_wp) then
       cb = cos(par%alpha_birth)
       sb = sin(par%alpha_birth)
       return
     end if
-    a = 0.0_wp
-    ws = 0.0_wp
-    do coh = 1, par%ncoh
-      h = (coh - 1)*par%ndir + k
-      a = a + wts(h)*atan2(sn(h), cn(h))
-      ws = ws + wts(h)
-    end do
-    a = a/ws
+    y = 0.25_wp*pi*(1.0_wp + e)
+    lo = pi/9.0_wp
+    hi = pi/3.0_wp
+    if (sin(hi)*(1.0_wp + cos(hi)) <= y) then
+      a = hi
+    else if (sin(lo)*(1.0_wp + cos(lo)) >= y) then
+      a = lo
+    else
+      do it = 1, 60
+        a = 0.5_wp*(lo + hi)
+        if (sin(a)*(1.0_wp + cos(a)) < y) then
+          lo = a
+        else
+          hi = a
+        end if
+      end do
+      a = 0.5_wp*(lo + hi)
+    end if
     cb = cos(a)
     sb = sin(a)
   end subroutine birth_angle
@@ -738,10 +788,11 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  pure subroutine merge_birth(par, k, wb, opn, cn, sn, tn, l1n, l2n, wn)
+  pure subroutine merge_birth(par, k, wb, e, opn, cn, sn, tn, l1n, l2n, wn)
     type(hm_params), intent(in) :: par     !! parameters
     integer, intent(in) :: k               !! direction
     real(wp), intent(in) :: wb             !! weight of the births (-)
+    real(wp), intent(in) :: e              !! void ratio at the start of the increment (-)
     logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
     real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
     real(wp) :: cb, sb, l1b, l2b, x(6)
@@ -761,7 +812,7 @@ contains
         l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
       end if
     end if
-    call birth_angle(par, cn, sn, wn, k, cb, sb)
+    call birth_angle(par, e, cb, sb)
     call birth_hexagon(par, cb, sb, l1b, l2b)
     call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
                    l2n(h2))

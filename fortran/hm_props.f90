@@ -15,7 +15,7 @@
 !> | 9     | DE_SUB  | -              | largest strain sub-increment (0: default 1e-2)       | 0, >= DE_MAX/1e4 |
 !> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !> | 11    | LAMBDA_H| -              | hexagon renewal rate (0: off, the paper model)       | [0, 1000]        |
-!> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: the direction's)   | 0, (0, 90)       |
+!> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: from void ratio)   | 0, (0, 90)       |
 !>
 !> PROPS 11 and 12 are optional [choice: decks written for the paper model keep working]: a
 !> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md).
@@ -117,7 +117,7 @@ module hm_props
        'largest strain sub-increment, 0 selects the default 1e-2; at least DE_MAX/10000', &
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
        'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
-       'opening angle of new hexagons, in (0, 90); 0: the direction''s mean angle']
+       'opening angle of new hexagons, in (0, 90); 0: from the void ratio of the assembly']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hm_params
@@ -134,7 +134,7 @@ module hm_props
     real(wp) :: de_sub = 0.0_wp   !! largest sub-increment (-)
     real(wp) :: de_max = 0.0_wp   !! largest accepted increment (-)
     real(wp) :: lambda_h = 0.0_wp !! hexagon renewal rate (-), 0: off
-    real(wp) :: alpha_birth = 0.0_wp !! opening angle of new hexagons (rad), 0: the direction's
+    real(wp) :: alpha_birth = 0.0_wp !! opening angle of new hexagons (rad), 0: from the void ratio
     integer :: ncoh = 1           !! cohorts per direction: 1 (no renewal) or NCOH_RENEW
   end type hm_params
 
