@@ -464,7 +464,9 @@ contains
     logical :: opn(par%ndir*par%ncoh)
     real(wp) :: enk(par%ndir), wb(par%ndir)
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
-    real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK)
+    real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
+    real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
+    integer :: breg(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
@@ -503,6 +505,70 @@ contains
     do coh = 1, nc
       do k0 = 1, n, CHUNK
         nk = min(CHUNK, n - k0 + 1)
+        if (m == 1 .and. any(statev(iw + (coh - 1)*n + k0:iw + (coh - 1)*n + k0 + nk - 1) > 0.0_wp)) then
+          ! one sub-increment: the batch solve, as the paper model (empty cohorts are solved
+          ! too, their result is not used)
+          h = (coh - 1)*n + k0
+          do i = 1, nk
+            ben(i) = enk(k0 + i - 1)
+            bet(i) = tr - ben(i)
+          end do
+          call hex_solve_batch(hp, nk, ben, bet, statev(il1 + h:il1 + h + nk - 1), &
+                               statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
+                               statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
+                               l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
+                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
+          if (.not. ok) then
+            status = HM_ERR_NO_CONVERGENCE
+            info(1) = real(k0, wp)
+            info(2) = 180.0_wp*real(k0 - 1, wp)/real(n, wp)
+            return
+          end if
+          do i = 1, nk
+            k = k0 + i - 1
+            h = (coh - 1)*n + k
+            wold = statev(iw + h)
+            if (wold == 0.0_wp) then
+              cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
+              l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
+              wn(h) = 0.0_wp
+              opn(h) = .true.
+              bw(i) = 0.0_wp
+              bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
+              a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
+              ave(i) = 0.0_wp; avt(i) = 0.0_wp
+              cycle
+            end if
+            f = 1.0_wp
+            g = 0.0_wp
+            if (enk(k) < 0.0_wp) then
+              f = exp(par%lambda_h*enk(k))
+              g = par%lambda_h
+            end if
+            fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
+            cn(h) = bc(i)*fix
+            sn(h) = bsn(i)*fix
+            wn(h) = wold*f
+            opn(h) = breg(i) == REGIME_OPEN
+            bw(i) = w(k)*wn(h)
+            wsum = wsum + bw(i)
+            if (breg(i) == REGIME_OPEN) then
+              fo = fo + bw(i)
+            else if (breg(i) /= REGIME_STICK) then
+              fs = fs + bw(i)
+            end if
+            a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
+            a1t(i) = -bds1(2, i)*l2n(h)
+            a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
+            a2t(i) = -bds2(2, i)*l2n(h)
+            ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
+            avt(i) = -bdv(2, i)*l2n(h)
+          end do
+          call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
+                          pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
+                          a2e, a2t, ave, avt)
+          cycle
+        end if
         do k = k0, k0 + nk - 1
           h = (coh - 1)*n + k
           i = k - k0 + 1
