@@ -120,6 +120,11 @@ def cmd_run(args) -> int:
 def cmd_paper(args) -> int:
     from .paper import reproduce
     out = _out_dir(args.out)
+    if args.beyond:
+        from .paper import beyond
+        print(beyond(out))
+        print(f"wrote beyond_drained.png, beyond_undrained.png and beyond_results.md in {out}")
+        return 0
     reproduce(out, quick=args.quick)
     print((out / "paper_results.md").read_text())
     print(f"wrote figures and paper_results.md in {out}")
@@ -150,6 +155,9 @@ def _add_paper(sub) -> None:
     p.add_argument("--out", default="paper", help="output directory")
     p.add_argument("--quick", action="store_true",
                    help="36 directions, fewer increments (seconds; numbers move a little)")
+    p.add_argument("--beyond", action="store_true",
+                   help="beyond the paper: hexagon renewal and a critical state "
+                        "(docs/critical_state.md)")
     p.set_defaults(func=cmd_paper)
 
 
