@@ -803,7 +803,7 @@ contains
 
   !> Opening angle of the hexagons born: ALPHA_BIRTH, or (ALPHA_BIRTH = 0) the angle at which
   !> a just-touching hexagon has the mean area of the hexagons that carry force, i.e. their
-  !> void ratio e (closed_void_ratio) [choice, docs/critical_state.md#rules: new contacts
+  !> void ratio e (closed_void_ratio) [choice, docs/critical_state.md#birth-rules-tried: new contacts
   !> form in the packing as it is, so a new hexagon is as dense as the load-bearing skeleton]:
   !> area 2 d0^2 sin(a)(1 + cos(a)) = 2 pi rg^2 (1 + e), i.e. sin(a)(1 + cos(a)) = pi (1 + e)/4,
   !> solved on (0, 60] deg where the left side increases; a looser e than the just-touching

@@ -117,7 +117,7 @@ module hm_props
        'largest strain sub-increment, 0 selects the default 1e-2; at least DE_MAX/10000', &
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
        'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
-       'opening angle of new hexagons, in (0, 90); 0: from the void ratio of the assembly']
+       'opening angle of new hexagons, in (0, 90); 0: from the load-bearing void ratio']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hm_params

@@ -44,7 +44,7 @@ class HModel:
         d omega/omega = lambda_h deps_nn. 0 (the default) is the paper model.
     alpha_birth : float
         Opening angle (deg) of the hexagons born in contractive directions when lambda_h > 0;
-        0: the angle of a just-touching hexagon as dense as the assembly (its void ratio).
+        0: the angle of a just-touching hexagon as dense as the hexagons carrying force.
 
     Notes
     -----
