@@ -661,7 +661,7 @@ contains
     case (IP_LAMBDA_H)
       txt = 'must be in [0, 1000] (0: no hexagon renewal, the paper model)'
     case (IP_ALPHA_BIRTH)
-      txt = 'must be 0 (new hexagons as dense as the assembly) or in (0, 90) deg'
+      txt = 'must be 0 (births from the void ratio of the hexagons carrying force) or in (0, 90) deg'
     case default
       txt = 'must be finite'
     end select

@@ -156,7 +156,7 @@ module hm_props
   end type md_params
 
   public :: params_from_props, prop_name, prop_unit, prop_desc, nprops_of_model
-  public :: model_of_props, md_params_from_props, de_sub_min_for
+  public :: model_of_props, md_params_from_props, de_sub_min_for, nprops_fixed_host
 
 contains
 
@@ -172,6 +172,16 @@ contains
       nprops_of_model = 0
     end select
   end function nprops_of_model
+
+  !> Number of PROPS a host with a fixed parameter table (PLAXIS UDSM GetParamCount) passes:
+  !> the H-model's 10 without the optional renewal entries [choice: existing PLAXIS and Kratos
+  !> UDSM projects keep their parameter table; the renewal is reached through the UMAT and C
+  !> interfaces, docs/critical_state.md], the microdirectional model's 11; 0 for an unknown id.
+  pure integer function nprops_fixed_host(model)
+    integer, intent(in) :: model  !! model id
+    nprops_fixed_host = nprops_of_model(model)
+    if (model == HM_MODEL_HMICRO) nprops_fixed_host = NPROPS_HMICRO_MIN
+  end function nprops_fixed_host
 
   !> Name of PROPS(i) for a model ('' when out of range).
   pure function prop_name(model, i) result(name)

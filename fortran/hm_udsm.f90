@@ -35,7 +35,7 @@
 module hm_udsm
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_BAD_MODEL, hm_status_recoverable
-  use hm_props, only: nprops_of_model, prop_name, prop_unit, HM_MODEL_HMICRO, HM_MODEL_MICRODIR
+  use hm_props, only: nprops_fixed_host, prop_name, prop_unit, HM_MODEL_HMICRO, HM_MODEL_MICRODIR
   use hm_state, only: NHEADER_HMICRO, NHEADER_MICRODIR, IS_INIT, IS_FRAC_SLIDE, JS_FRAC_SLIDE, &
                       state_name, md_state_name
   use hm_material, only: material_nstatv, material_message, HM_MSG_LEN
@@ -83,7 +83,7 @@ contains
     integer :: np, n, status, nsub
 
     iabort = 0
-    np = nprops_of_model(imod)
+    np = nprops_fixed_host(imod)
     if (np == 0) then
       call report(HM_ERR_BAD_MODEL, [real(imod, wp), 0.0_wp, 0.0_wp, 0.0_wp], props(1:1), &
                   idtask, iel, int, iabort)
@@ -267,7 +267,7 @@ contains
   subroutine udsm_param_count(imod, nparam)
     integer, intent(in) :: imod     !! model number
     integer, intent(out) :: nparam  !! number of parameters
-    nparam = nprops_of_model(imod)
+    nparam = nprops_fixed_host(imod)
   end subroutine udsm_param_count
 
   !> GetStateVarCount: the named header of the state (its per-direction blocks follow; the

@@ -135,6 +135,7 @@ def test_plaxis_names(exe, mat):
     params = [ln.split(maxsplit=3)[1:] for ln in res.stdout.splitlines()
               if ln.startswith("param ")]
     assert [(int(i), n, u) for i, n, u in params] == [
-        (i, name, unit) for i, (name, unit, _) in enumerate(mat.prop_table(), start=1)]
+        (i, name, unit) for i, (name, unit, _) in
+        enumerate(mat.prop_table()[:len(mat.props)], start=1)]  # UDSM: no renewal PROPS 11-12
     assert out["statevar4"][0] == mat.statev_names[3]
     assert out["statevar4"][-1] == "1"        # buf[255] untouched
