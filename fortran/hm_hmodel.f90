@@ -466,7 +466,9 @@ contains
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
     real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    integer :: breg(CHUNK)
+    integer :: breg(CHUNK), idx(par%ndir), na
+    real(wp) :: gl1(CHUNK), gl2(CHUNK), gc(CHUNK), gs(CHUNK), gt(CHUNK), gl1n(CHUNK), gl2n(CHUNK)
+    real(wp) :: gtn(CHUNK), gp1(CHUNK), gp2(CHUNK), gp3(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
@@ -500,9 +502,83 @@ contains
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
     end do
-    eb = closed_void_ratio(par, statev, w)
+    ! the birth angle is one per call (it depends on the state at the start of the increment)
+    eb = 0.0_wp
+    if (par%alpha_birth == 0.0_wp) eb = closed_void_ratio(par, statev, w)
+    call birth_angle(par, eb, cb, sb)
 
     do coh = 1, nc
+      if (m == 1 .and. coh > 1) then
+        ! renewed cohorts, one sub-increment: only the hexagons with weight are solved,
+        ! gathered into batches (most directions have empty renewed cohorts)
+        na = 0
+        do k = 1, n
+          h = (coh - 1)*n + k
+          if (statev(iw + h) > 0.0_wp) then
+            na = na + 1
+            idx(na) = k
+          else
+            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
+            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
+            wn(h) = 0.0_wp
+            opn(h) = .true.
+          end if
+        end do
+        do k0 = 1, na, CHUNK
+          nk = min(CHUNK, na - k0 + 1)
+          do i = 1, nk
+            k = idx(k0 + i - 1)
+            h = (coh - 1)*n + k
+            ben(i) = enk(k)
+            bet(i) = tr - ben(i)
+            gl1(i) = statev(il1 + h); gl2(i) = statev(il2 + h)
+            gc(i) = statev(ic + h); gs(i) = statev(is + h); gt(i) = statev(it + h)
+            gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
+          end do
+          call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
+                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
+          if (.not. ok) then
+            status = HM_ERR_NO_CONVERGENCE
+            info(1) = real(idx(k0), wp)
+            info(2) = 180.0_wp*real(idx(k0) - 1, wp)/real(n, wp)
+            return
+          end if
+          do i = 1, nk
+            k = idx(k0 + i - 1)
+            h = (coh - 1)*n + k
+            f = 1.0_wp
+            g = 0.0_wp
+            if (enk(k) < 0.0_wp) then
+              f = exp(par%lambda_h*enk(k))
+              g = par%lambda_h
+            end if
+            fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
+            cn(h) = bc(i)*fix
+            sn(h) = bsn(i)*fix
+            tn(h) = gtn(i)
+            l1n(h) = gl1n(i)
+            l2n(h) = gl2n(i)
+            wn(h) = statev(iw + h)*f
+            opn(h) = breg(i) == REGIME_OPEN
+            bw(i) = w(k)*wn(h)
+            wsum = wsum + bw(i)
+            if (breg(i) == REGIME_OPEN) then
+              fo = fo + bw(i)
+            else if (breg(i) /= REGIME_STICK) then
+              fs = fs + bw(i)
+            end if
+            a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
+            a1t(i) = -bds1(2, i)*l2n(h)
+            a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
+            a2t(i) = -bds2(2, i)*l2n(h)
+            ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
+            avt(i) = -bdv(2, i)*l2n(h)
+          end do
+          call love_chunk(zs, zt, nk, bw(1:nk), gp1(1:nk), gp2(1:nk), gp3(1:nk), bs1, bs2, bv, &
+                          a1e, a1t, a2e, a2t, ave, avt)
+        end do
+        cycle
+      end if
       do k0 = 1, n, CHUNK
         nk = min(CHUNK, n - k0 + 1)
         if (m == 1 .and. any(statev(iw + (coh - 1)*n + k0:iw + (coh - 1)*n + k0 + nk - 1) > 0.0_wp)) then
@@ -685,7 +761,6 @@ contains
         a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
         ave(i) = 0.0_wp; avt(i) = 0.0_wp
         if (.not. en > 0.0_wp) cycle
-        call birth_angle(par, eb, cb, sb)
         call birth_hexagon(par, cb, sb, l1b, l2b)
         vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
         om = 0.0_wp
@@ -737,7 +812,7 @@ contains
 
     ! the births enter the stored state
     do k = 1, n
-      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), eb, opn, cn, sn, tn, &
+      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, opn, cn, sn, tn, &
                                            l1n, l2n, wn)
     end do
 
@@ -854,14 +929,14 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  pure subroutine merge_birth(par, k, wb, e, opn, cn, sn, tn, l1n, l2n, wn)
+  pure subroutine merge_birth(par, k, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
     type(hm_params), intent(in) :: par     !! parameters
     integer, intent(in) :: k               !! direction
     real(wp), intent(in) :: wb             !! weight of the births (-)
-    real(wp), intent(in) :: e              !! void ratio at the start of the increment (-)
+    real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
     logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
     real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
-    real(wp) :: cb, sb, l1b, l2b, x(6)
+    real(wp) :: l1b, l2b, x(6)
     integer :: h2, h3
     h2 = par%ndir + k
     h3 = 2*par%ndir + k
@@ -878,7 +953,6 @@ contains
         l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
       end if
     end if
-    call birth_angle(par, e, cb, sb)
     call birth_hexagon(par, cb, sb, l1b, l2b)
     call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
                    l2n(h2))
