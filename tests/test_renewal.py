@@ -82,6 +82,16 @@ def test_tangent_with_renewal(steps, deps):
     assert_tangent(point, np.array(deps, dtype=float), rtol=1e-6)
 
 
+def test_tangent_with_renewal_through_sub_increments():
+    """The same through several sub-increments (DE_SUB = 2e-4, an increment of 1.2e-3)."""
+    mat = renewal(de_sub=2e-4)
+    point = loaded(mat, 40)
+    deps = np.array([-1.2e-3, 5e-4, 0, 3e-4])
+    assert_tangent(point, deps, rtol=1e-6)
+    point.update(deps)
+    assert point.nsub > 1
+
+
 def test_rotation_by_a_grid_angle_is_exact():
     """Rotating the frame by k pi/ndir permutes the hexagons and their cohorts: the stress is
     the rotated stress to round-off."""
