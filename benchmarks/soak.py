@@ -56,15 +56,15 @@ while c["calls"] < ncalls:
     ndir = max(1, min(ndir, 720))
     nst = (18 + 4*ndir) if md else (7 + 5*ndir)
     stress, statev = np.zeros(ntens), np.zeros(nst + int(rng.integers(0, 3)))
-    queue = [np.zeros(ntens)]
+    queue = [(np.zeros(ntens), 0)]
     for _ in range(int(rng.integers(1, 5))):
         d = rng.uniform(-1, 1, ntens)
         if not md:
             d[2] = 0.0
         d *= 10**rng.uniform(-6, -1.3)/max(np.max(np.abs(d)), 1e-300)
-        queue += [d]*int(rng.integers(1, 40))
+        queue += [(d, 0)]*int(rng.integers(1, 40))
     while queue and c["calls"] < ncalls:
-        d = queue.pop(0)
+        d, cut = queue.pop(0)
         if rng.random() < 0.01:
             d = np.full(ntens, np.nan)
         st_in = statev.copy()
@@ -79,9 +79,10 @@ while c["calls"] < ncalls:
                 c["changed"] += 1
             if status in REC:
                 c["recoverable"] += 1
-                if np.all(np.isfinite(d)) and np.max(np.abs(d)) > 1e-9:
-                    queue[:0] = [d/2, d/2]
-                continue
+                if np.all(np.isfinite(d)) and cut < 8:
+                    queue[:0] = [(d/2, cut + 1), (d/2, cut + 1)]
+                    continue
+                break                   # 8 cutbacks of one increment: the host gives up
             c["fatal"] += 1
             break
         c["accepted"] += 1

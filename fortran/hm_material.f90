@@ -190,7 +190,7 @@ contains
                     status, info)
     if (status /= HM_OK) return
     if (.not. first) then
-      bad = microdir_state_ok(statev, par%ndir)
+      bad = microdir_state_ok(statev, par%ndir, par%mu)
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
@@ -221,7 +221,7 @@ contains
 
     call microdir_update(par, deps, st, sg, dd, status, info)
     if (status /= HM_OK) return
-    if (.not. (all(finite(sg)) .and. all(finite(dd)) .and. microdir_state_ok(st, par%ndir) == 0)) then
+    if (.not. (all(finite(sg)) .and. all(finite(dd)) .and. microdir_state_ok(st, par%ndir, par%mu) == 0)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
       sig_start = sig
@@ -293,8 +293,9 @@ contains
       end if
       call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
     else
+      ! (d1, d2 >= 0.1 d0: an overlap of 90 % of the grain diameter is no state of the model)
       bad = hmodel_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
-                            par%ncoh)
+                            0.1_wp*par%d0, par%ncoh)
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
@@ -566,13 +567,15 @@ contains
         ndir = nint(prop(props, JP_NDIR))
         msg = 'STATEV is corrupt: STATEV('//num(info(2))//') = '//trim(md_state_name(i, ndir))// &
               ' = '//num(info(3), 6)//' breaks an invariant of the state (forces and strains '// &
-              'finite, OMEGA >= 0, a unit cone axis when HAS_CONE = 1, fractions in [0, 1]); '// &
+              'finite, |g_t| <= tan(PHI_G) g_n, OMEGA >= 0, a unit cone axis when HAS_CONE = 1, '// &
+              'fractions in [0, 1]); '// &
               'the state was not made by this model, or was overwritten'
       else
         ndir = nint(prop(props, IP_NDIR))
         msg = 'STATEV is corrupt: STATEV('//num(info(2))//') = '//trim(state_name(i, ndir))// &
               ' = '//num(info(3), 6)//' breaks an invariant of the state (COSA^2 + SINA^2 = 1, '// &
-              'SINA > 0, L1 > 0, L2 > 0, |T1| <= tan(PHI_G) KN 2 RG, VOID_RATIO > -1, fractions in '// &
+              'SINA > 0, L1 > 0, L2 > 0, branch lengths above 0.1 of 2 RG, |T1| <= tan(PHI_G) KN 2 RG, '// &
+              'VOID_RATIO > -1, fractions in '// &
               '[0, 1]); '// &
               'the state was not made by this model, or was overwritten'
       end if

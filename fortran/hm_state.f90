@@ -86,6 +86,9 @@ module hm_state
   !> Tolerance on cos^2 + sin^2 = 1 of a stored opening angle (the update renormalises the
   !> pair to round-off every call, so anything larger is a corrupt state).
   real(wp), parameter :: UNIT_TOL = 1.0e-8_wp
+  !> Relative slack of the Coulomb bound |g_t|^2 <= (tan(phi_g) g_n)^2 of a stored
+  !> microdirectional state (the contact law puts sliding forces on the bound to round-off)
+  real(wp), parameter :: COULOMB_TOL = 1.0e-8_wp
 
 contains
 
@@ -200,10 +203,11 @@ contains
   !> Returns the first bad STATEV index, 0 when the state is sound.
   !> With `ncoh` > 1 cohorts (renewal) the checks run over every cohort, and the weights are
   !> checked too: each finite and >= 0, those of every direction summing to > 0.
-  pure integer function hmodel_state_ok(statev, ndir0, tmax, ncoh) result(bad)
+  pure integer function hmodel_state_ok(statev, ndir0, tmax, dmin, ncoh) result(bad)
     real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_hmicro(ndir) entries
     integer, intent(in) :: ndir0       !! number of directions
     real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
+    real(wp), intent(in) :: dmin       !! smallest branch length d1, d2 of a sound state (length)
     integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
     integer :: k, ic, is, it, i1, i2, nbad, ndir, nc, iw, c0
     real(wp) :: c, s, ws
@@ -246,7 +250,9 @@ contains
       nbad = nbad + merge(0, 1, abs(c*c + s*s - 1.0_wp) <= UNIT_TOL) &
              + merge(0, 1, min(s, statev(i1 + k), statev(i2 + k)) > 0.0_wp) &
              + merge(0, 1, abs(statev(it + k)) <= tmax) &
-             + merge(0, 1, statev(i1 + k) + statev(i2 + k) <= huge(c))
+             + merge(0, 1, statev(i1 + k) + statev(i2 + k) <= huge(c)) &
+             + merge(0, 1, statev(i2 + k) >= 2.0_wp*s*dmin) &
+             + merge(0, 1, s*statev(i1 + k) - c*statev(i2 + k) >= s*dmin)
     end do
     if (nbad > 0) then
       ! the first offending entry, for the message (only on the way out)
@@ -258,6 +264,9 @@ contains
         if (bad == 0 .and. .not. abs(statev(it + k)) <= tmax) bad = it + k
         if (bad == 0 .and. .not. (statev(i1 + k) > 0.0_wp .and. finite(statev(i1 + k)))) bad = i1 + k
         if (bad == 0 .and. .not. (statev(i2 + k) > 0.0_wp .and. finite(statev(i2 + k)))) bad = i2 + k
+        ! branch lengths d1 = L2/(2 SINA), d2 = L1 - 2 d1 COSA of at least dmin
+        if (bad == 0 .and. .not. statev(i2 + k) >= 2.0_wp*s*dmin) bad = i2 + k
+        if (bad == 0 .and. .not. s*statev(i1 + k) - c*statev(i2 + k) >= s*dmin) bad = i1 + k
         if (bad /= 0) return
       end do
     end if
@@ -273,9 +282,10 @@ contains
   !> checked): forces GN, GT1, GT2 finite, OMEGA non-negative and finite, the accumulated strain
   !> finite, HAS_CONE 0 or 1 and the axis a unit vector when it is 1 (zero otherwise), NCONT
   !> non-negative, the fractions in [0, 1]. Returns the first bad STATEV index, 0 when sound.
-  pure integer function microdir_state_ok(statev, ndir) result(bad)
+  pure integer function microdir_state_ok(statev, ndir, mu) result(bad)
     real(wp), intent(in) :: statev(:)  !! STATEV, at least nstatv_microdir(ndir) entries
     integer, intent(in) :: ndir        !! number of directions
+    real(wp), intent(in) :: mu         !! tan(phi_g): |g_t| <= mu max(g_n, 0) (-)
     integer :: k, ign, it1, it2, iom, nbad, i
     real(wp) :: a(3)
     bad = 0
@@ -288,7 +298,9 @@ contains
       nbad = nbad + merge(0, 1, abs(statev(ign + k)) <= huge(1.0_wp)) &
              + merge(0, 1, abs(statev(it1 + k)) <= huge(1.0_wp)) &
              + merge(0, 1, abs(statev(it2 + k)) <= huge(1.0_wp)) &
-             + merge(0, 1, statev(iom + k) >= 0.0_wp) + merge(0, 1, statev(iom + k) <= huge(1.0_wp))
+             + merge(0, 1, statev(iom + k) >= 0.0_wp) + merge(0, 1, statev(iom + k) <= huge(1.0_wp)) &
+             + merge(0, 1, statev(it1 + k)**2 + statev(it2 + k)**2 <= &
+                           (mu*max(statev(ign + k), 0.0_wp))**2*(1.0_wp + COULOMB_TOL))
     end do
     if (nbad > 0) then
       do k = 1, ndir
@@ -297,6 +309,9 @@ contains
         if (bad == 0 .and. .not. finite(statev(it2 + k))) bad = it2 + k
         if (bad == 0 .and. .not. (statev(iom + k) >= 0.0_wp .and. finite(statev(iom + k)))) &
           bad = iom + k
+        if (bad == 0 .and. .not. statev(it1 + k)**2 + statev(it2 + k)**2 <= &
+                                 (mu*max(statev(ign + k), 0.0_wp))**2*(1.0_wp + COULOMB_TOL)) &
+          bad = it1 + k
         if (bad /= 0) return
       end do
     end if

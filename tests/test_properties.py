@@ -154,20 +154,20 @@ def forces_admissible(props, statev, model):
 
 def drive(props, ntens, incs, stress0=None):
     """Drive one point as a host would: the first call builds the state; a recoverable
-    refusal is retried with the increment cut back (halved, up to 6 times); a fatal one ends
-    the path. Every call is checked against the contract."""
+    refusal is retried with the increment cut back (halved, up to 6 times); a fatal one, or a
+    seventh refusal, ends the path. Every call is checked against the contract."""
     ndi, nshr = layout(ntens)
     model = int(props[0]) if np.isfinite(props[0]) else 0
     nst = 18 + 4*295 if ntens == 6 else 7 + 5*720
     stress = np.zeros(ntens) if stress0 is None else np.array(stress0, dtype=float)
     statev = np.zeros(nst)
     first = True
-    queue = list(incs)
+    queue = [(d, 0) for d in incs]          # (increment, cutbacks so far)
     if queue and first:
-        queue.insert(0, np.zeros(ntens))
+        queue.insert(0, (np.zeros(ntens), 0))
     accepted = 0
     while queue:
-        d = queue.pop(0)
+        d, cut = queue.pop(0)
         s_in, st_in = stress.copy(), statev.copy()
         s, stv = stress.copy(), statev.copy()
         ddsdde, nsub, status, info = _kernel.hm_update(s, stv, d, props, ndi, nshr)
@@ -176,12 +176,10 @@ def drive(props, ntens, incs, stress0=None):
             assert np.array_equal(stv.view(np.uint64), st_in.view(np.uint64)), "state changed"
             check_message(status, info, props)
             name, recoverable = hmicro._kernelapi.status_info(status)
-            if recoverable and np.all(np.isfinite(d)) and np.max(np.abs(d)) > 1e-8:
-                queue[:0] = [d/2, d/2]
+            if recoverable and np.all(np.isfinite(d)) and cut < 6:
+                queue[:0] = [(d/2, cut + 1), (d/2, cut + 1)]
                 continue
-            if recoverable:
-                continue
-            return accepted
+            return accepted                     # fatal, or 6 cutbacks: the host stops
         first = False
         assert np.all(np.isfinite(s)) and np.all(np.isfinite(stv)) and \
             np.all(np.isfinite(ddsdde)), "non-finite result on success"
@@ -199,7 +197,7 @@ def drive(props, ntens, incs, stress0=None):
 ISSUE_PROPS = np.array([1.0, 1e6, 5e5, 45.0, 32.0, 1e-3, 36.0, 200e3, 0.0, 0.0])
 
 
-@settings(max_examples=150)
+@settings(max_examples=500)
 @given(props=hmodel_props(), incs=paths(4))
 @example(props=ISSUE_PROPS, incs=[np.array([2e-4, -1e-4, 0.0, 0.0])]*60)
 @example(props=ISSUE_PROPS, incs=[np.array([1e-3, 0.0, 0.0, 0.0])]*20)
@@ -207,66 +205,57 @@ def test_hmodel_random_props_and_paths(props, incs):
     drive(props, 4, incs)
 
 
-@settings(max_examples=40)
+@settings(max_examples=120)
 @given(props=microdir_props(), incs=paths(6))
 def test_microdir_random_props_and_paths(props, incs):
     drive(props, 6, incs)
 
 
-@settings(max_examples=100)
-@given(props=hmodel_props(valid_only=True), ncorrupt=st.integers(1, 6), data=st.data())
-def test_hmodel_random_state_corruption(props, ncorrupt, data):
+def corrupt_and_check(props, ntens, ncorrupt, data):
     """A valid state with random entries overwritten: either refused (nothing written) or
     accepted with every property above (corruption that is itself a valid state)."""
-    ndi, nshr = layout(4)
-    nst = 7 + 5*int(props[6])
-    stress = np.zeros(4)
+    model = int(props[0])
+    ndi, nshr = layout(ntens)
+    nst = 7 + 5*int(props[6]) if model == 1 else 18 + 4*int(props[7])
+    stress = np.zeros(ntens)
     statev = np.zeros(nst)
-    ddsdde, nsub, status, info = _kernel.hm_update(stress, statev, np.zeros(4), props, ndi, nshr)
+    ddsdde, nsub, status, info = _kernel.hm_update(stress, statev, np.zeros(ntens), props, ndi,
+                                                   nshr)
     if status != 0:
         return
     for _ in range(ncorrupt):
         i = data.draw(st.integers(0, nst - 1))
         statev[i] = data.draw(odd([statev[i]*-1, statev[i]*1.5, 0.5, 2.0]))
-    d = np.array([-1e-4, 3e-5, 0.0, 2e-5])
+    d = np.array([-1e-4, 3e-5, 1e-5, 2e-5, 0.0, 1e-5])[:ntens]
+    if ntens == 4:
+        d[2] = 0.0
     s, stv = stress.copy(), statev.copy()
     ddsdde, nsub, status, info = _kernel.hm_update(s, stv, d, props, ndi, nshr)
     if status != 0:
         assert np.array_equal(s.view(np.uint64), stress.view(np.uint64))
         assert np.array_equal(stv.view(np.uint64), statev.view(np.uint64))
         check_message(status, info, props)
-    else:
-        assert np.all(np.isfinite(s)) and np.all(np.isfinite(stv))
-        tension, scale = principal_tension(s, 4)
+        return
+    assert np.all(np.isfinite(s)) and np.all(np.isfinite(stv))
+    if model == 1:
+        tension, scale = principal_tension(s, ntens)
         assert tension <= 1e-7*scale + 1e-9
-        forces_admissible(props, stv, 1)
+    forces_admissible(props, stv, model)
 
 
-@settings(max_examples=60)
+@settings(max_examples=300)
+@given(props=hmodel_props(valid_only=True), ncorrupt=st.integers(1, 6), data=st.data())
+def test_hmodel_random_state_corruption(props, ncorrupt, data):
+    corrupt_and_check(props, 4, ncorrupt, data)
+
+
+@settings(max_examples=150)
 @given(props=microdir_props(valid_only=True), ncorrupt=st.integers(1, 6), data=st.data())
 def test_microdir_random_state_corruption(props, ncorrupt, data):
-    ndi, nshr = layout(6)
-    nst = 18 + 4*int(props[7])
-    stress = np.zeros(6)
-    statev = np.zeros(nst)
-    ddsdde, nsub, status, info = _kernel.hm_update(stress, statev, np.zeros(6), props, ndi, nshr)
-    if status != 0:
-        return
-    for _ in range(ncorrupt):
-        i = data.draw(st.integers(0, nst - 1))
-        statev[i] = data.draw(odd([statev[i]*-1, statev[i]*1.5, 0.5, 2.0]))
-    d = np.array([-1e-4, 3e-5, 1e-5, 2e-5, 0.0, 1e-5])
-    s, stv = stress.copy(), statev.copy()
-    ddsdde, nsub, status, info = _kernel.hm_update(s, stv, d, props, ndi, nshr)
-    if status != 0:
-        assert np.array_equal(s.view(np.uint64), stress.view(np.uint64))
-        assert np.array_equal(stv.view(np.uint64), statev.view(np.uint64))
-        check_message(status, info, props)
-    else:
-        assert np.all(np.isfinite(s)) and np.all(np.isfinite(stv))
+    corrupt_and_check(props, 6, ncorrupt, data)
 
 
-@settings(max_examples=60)
+@settings(max_examples=150)
 @given(ntens=st.integers(-2, 9), ndi=st.integers(-1, 4), nshr=st.integers(-1, 4),
        nstatv_extra=st.integers(-3, 50), props=hmodel_props(valid_only=True),
        nprops_cut=st.integers(0, 3))
