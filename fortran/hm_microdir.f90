@@ -342,7 +342,10 @@ contains
     sig = 0.0_wp
     ddsdde = 0.0_wp
     nd = par%ndir
-    allocate (jz(3, 3, nd), jx(3, 6, nd), jomx(6, nd), qa(6, 3, nd), stat=ierr)
+    allocate (jz(3, 3, nd), stat=ierr)
+    if (ierr == 0) allocate (jx(3, 6, nd), stat=ierr)
+    if (ierr == 0) allocate (jomx(6, nd), stat=ierr)
+    if (ierr == 0) allocate (qa(6, 3, nd), stat=ierr)
     if (ierr /= 0) then
       status = HM_ERR_NO_CONVERGENCE
       info(4) = 1.0_wp

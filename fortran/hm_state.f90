@@ -271,10 +271,12 @@ contains
       end do
     end if
     if (.not. (statev(IS_VOID) > -1.0_wp .and. finite(statev(IS_VOID)))) bad = IS_VOID
-    if (.not. (statev(IS_FRAC_SLIDE) >= 0.0_wp .and. statev(IS_FRAC_SLIDE) <= 1.0_wp)) &
+    if (.not. (statev(IS_FRAC_SLIDE) >= 0.0_wp .and. statev(IS_FRAC_SLIDE) <= 1.0_wp)) then
       bad = IS_FRAC_SLIDE
-    if (.not. (statev(IS_FRAC_OPEN) >= 0.0_wp .and. statev(IS_FRAC_OPEN) <= 1.0_wp)) &
+    end if
+    if (.not. (statev(IS_FRAC_OPEN) >= 0.0_wp .and. statev(IS_FRAC_OPEN) <= 1.0_wp)) then
       bad = IS_FRAC_OPEN
+    end if
     if (.not. (statev(IS_NSUB) >= 0.0_wp .and. finite(statev(IS_NSUB)))) bad = IS_NSUB
   end function hmodel_state_ok
 
@@ -307,11 +309,13 @@ contains
         if (.not. finite(statev(ign + k))) bad = ign + k
         if (bad == 0 .and. .not. finite(statev(it1 + k))) bad = it1 + k
         if (bad == 0 .and. .not. finite(statev(it2 + k))) bad = it2 + k
-        if (bad == 0 .and. .not. (statev(iom + k) >= 0.0_wp .and. finite(statev(iom + k)))) &
+        if (bad == 0 .and. .not. (statev(iom + k) >= 0.0_wp .and. finite(statev(iom + k)))) then
           bad = iom + k
+        end if
         if (bad == 0 .and. .not. statev(it1 + k)**2 + statev(it2 + k)**2 <= &
-                                 (mu*max(statev(ign + k), 0.0_wp))**2*(1.0_wp + COULOMB_TOL)) &
+                                 (mu*max(statev(ign + k), 0.0_wp))**2*(1.0_wp + COULOMB_TOL)) then
           bad = it1 + k
+        end if
         if (bad /= 0) return
       end do
     end if
@@ -331,8 +335,9 @@ contains
     do i = JS_FRAC_SLIDE, JS_FRAC_OPEN
       if (.not. (statev(i) >= 0.0_wp .and. statev(i) <= 1.0_wp + UNIT_TOL)) bad = i
     end do
-    if (.not. (statev(JS_FRAC_CONE) >= 0.0_wp .and. statev(JS_FRAC_CONE) <= 1.0_wp + UNIT_TOL)) &
+    if (.not. (statev(JS_FRAC_CONE) >= 0.0_wp .and. statev(JS_FRAC_CONE) <= 1.0_wp + UNIT_TOL)) then
       bad = JS_FRAC_CONE
+    end if
     if (.not. (statev(JS_NSUB) >= 0.0_wp .and. finite(statev(JS_NSUB)))) bad = JS_NSUB
   end function microdir_state_ok
 

@@ -18,6 +18,7 @@ contains
       subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
                                      props, status) bind(C, name='hmicro_update_batch')
         import :: c_int, c_double
+        implicit none
         integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
         real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
         real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
@@ -27,6 +28,7 @@ contains
       subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
                                status, info) bind(C, name='hmicro_update')
         import :: c_int, c_double
+        implicit none
         integer(c_int), value, intent(in) :: ntens, nstatv, nprops
         real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
         real(c_double), intent(out) :: ddsdde(ntens, ntens)
@@ -86,6 +88,7 @@ contains
       subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
                                      props, status) bind(C, name='hmicro_update_batch')
         import :: c_int, c_double
+        implicit none
         integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
         real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
         real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
@@ -95,6 +98,7 @@ contains
       subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
                                status, info) bind(C, name='hmicro_update')
         import :: c_int, c_double
+        implicit none
         integer(c_int), value, intent(in) :: ntens, nstatv, nprops
         real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
         real(c_double), intent(out) :: ddsdde(ntens, ntens)

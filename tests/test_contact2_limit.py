@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 import hmicro
-from hmicro import _kernel
 from conftest import load_testing_module
 
 _testing = load_testing_module()
