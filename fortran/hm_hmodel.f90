@@ -292,37 +292,13 @@ contains
         t = statev(it + k)
         l1 = statev(il1 + k)
         l2 = statev(il2 + k)
-        ! jac: d(alpha, T1, l1, l2) / d(en, et) of the current sub-increment state
-        jac = 0.0_wp
-        do j = 1, m
-          l1 = l1*e1
-          l2 = l2*e2
-          zin(1, :) = e1*jac(3, :)
-          zin(1, 1) = zin(1, 1) - l1*rm
-          zin(2, :) = e2*jac(4, :)
-          zin(2, 2) = zin(2, 2) - l2*rm
-          zin(3, :) = jac(1, :)
-          zin(4, :) = jac(2, :)
-          call hex_solve(hp, l1, l2, c, s, t, r, ok)
-          if (.not. ok) then
-            status = HM_ERR_NO_CONVERGENCE
-            info(1) = real(k, wp)
-            info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
-            return
-          end if
-          do i = 1, 2
-            jac(1, i) = dot_product(r%da, zin(:, i))
-            jac(2, i) = dot_product(r%dt, zin(:, i))
-          end do
-          jac(3, :) = zin(1, :)
-          jac(4, :) = zin(2, :)
-          if (j < m) then
-            fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
-            c = r%c*fix
-            s = r%s*fix
-            t = r%t
-          end if
-        end do
+        call hex_chain(hp, m, rm, e1, e2, l1, l2, c, s, t, r, zin, ok)
+        if (.not. ok) then
+          status = HM_ERR_NO_CONVERGENCE
+          info(1) = real(k, wp)
+          info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+          return
+        end if
         ! derivatives of the Love moments and volume with respect to (en, et)
         do i = 1, 2
           a1(i) = dot_product(r%ds1, zin(:, i))
@@ -680,36 +656,13 @@ contains
             ave(i) = 0.0_wp; avt(i) = 0.0_wp
             cycle
           end if
-          jac = 0.0_wp
-          do j = 1, m
-            l1 = l1*e1
-            l2 = l2*e2
-            zin(1, :) = e1*jac(3, :)
-            zin(1, 1) = zin(1, 1) - l1*rm
-            zin(2, :) = e2*jac(4, :)
-            zin(2, 2) = zin(2, 2) - l2*rm
-            zin(3, :) = jac(1, :)
-            zin(4, :) = jac(2, :)
-            call hex_solve(hp, l1, l2, c, s, t, r, ok)
-            if (.not. ok) then
-              status = HM_ERR_NO_CONVERGENCE
-              info(1) = real(k, wp)
-              info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
-              return
-            end if
-            do i = 1, 2
-              jac(1, i) = dot_product(r%da, zin(:, i))
-              jac(2, i) = dot_product(r%dt, zin(:, i))
-            end do
-            jac(3, :) = zin(1, :)
-            jac(4, :) = zin(2, :)
-            if (j < m) then
-              fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
-              c = r%c*fix
-              s = r%s*fix
-              t = r%t
-            end if
-          end do
+          call hex_chain(hp, m, rm, e1, e2, l1, l2, c, s, t, r, zin, ok)
+          if (.not. ok) then
+            status = HM_ERR_NO_CONVERGENCE
+            info(1) = real(k, wp)
+            info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+            return
+          end if
           i = k - k0 + 1
           do j = 1, 2
             a1(j) = dot_product(r%ds1, zin(:, j))
@@ -980,6 +933,52 @@ contains
     l1b = d2 + 2.0_wp*d1*cb
     wb = wt
   end subroutine merge_hex
+
+  !> One hexagon through m equal sub-increments (the scalar path of a sub-incremented call):
+  !> lengths scaled by e1 = exp(-en/m), e2 = exp(-et/m) each time (Eqs 9-10), solved at the end
+  !> of each (hex_solve), the angle renormalised between them, and the sensitivities carried:
+  !> on return zin = d(l1, l2, alpha_old, T_old)/d(en, et) of the last solve, so that the
+  !> derivative of any output q of r is dot_product(r%dq, zin(:, i)).
+  pure subroutine hex_chain(hp, m, rm, e1, e2, l1, l2, c, s, t, r, zin, ok)
+    type(hex_params), intent(in) :: hp     !! contact constants
+    integer, intent(in) :: m               !! sub-increments
+    real(wp), intent(in) :: rm             !! 1/m
+    real(wp), intent(in) :: e1, e2         !! length factors of one sub-increment (-)
+    real(wp), intent(inout) :: l1, l2      !! lengths: at the start, on return at the end
+    real(wp), intent(inout) :: c, s, t     !! cos, sin of alpha and T1 at the start
+    type(hex_result), intent(out) :: r     !! the last solve
+    real(wp), intent(out) :: zin(4, 2)     !! sensitivities of the last solve's inputs
+    logical, intent(out) :: ok             !! false if a solve failed
+    real(wp) :: jac(4, 2), fix
+    integer :: i, j
+    ! jac: d(alpha, T1, l1, l2) / d(en, et) of the current sub-increment state
+    jac = 0.0_wp
+    zin = 0.0_wp
+    do j = 1, m
+      l1 = l1*e1
+      l2 = l2*e2
+      zin(1, :) = e1*jac(3, :)
+      zin(1, 1) = zin(1, 1) - l1*rm
+      zin(2, :) = e2*jac(4, :)
+      zin(2, 2) = zin(2, 2) - l2*rm
+      zin(3, :) = jac(1, :)
+      zin(4, :) = jac(2, :)
+      call hex_solve(hp, l1, l2, c, s, t, r, ok)
+      if (.not. ok) return
+      do i = 1, 2
+        jac(1, i) = dot_product(r%da, zin(:, i))
+        jac(2, i) = dot_product(r%dt, zin(:, i))
+      end do
+      jac(3, :) = zin(1, :)
+      jac(4, :) = zin(2, :)
+      if (j < m) then
+        fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
+        c = r%c*fix
+        s = r%s*fix
+        t = r%t
+      end if
+    end do
+  end subroutine hex_chain
 
   !> Add a batch of nk hexagons to the running sums of the Love average and of its tangent
   !> (Eq. 21), in direction order, with t(x)t = I - n(x)n, I = (1, 1, 0):
