@@ -206,7 +206,7 @@ contains
     ! d(v s1, v s2, v)/d(en, et) of each hexagon, one array per derivative (love_chunk)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     integer :: breg(CHUNK), k0, nk
-    real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
+    real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: nslide, nopen
@@ -446,7 +446,7 @@ contains
     real(wp) :: gl1(CHUNK), gl2(CHUNK), gc(CHUNK), gs(CHUNK), gt(CHUNK), gl1n(CHUNK), gl2n(CHUNK)
     real(wp) :: gtn(CHUNK), gp1(CHUNK), gp2(CHUNK), gp3(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
-    real(wp) :: jac(4, 2), zin(4, 2), a1(2), a2(2), av(2)
+    real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk

@@ -46,6 +46,22 @@ def drained_biaxial_states(material, p0, axial_strain, steps, ntens=4):
         yield point
 
 
+def fd_tangent(point, deps, h):
+    """Central finite difference of the stress returned by one UMAT call (column j of the
+    tangent from +-h on strain component j; the 2D model's out-of-plane column is skipped)."""
+    n = point.ntens
+    d = np.zeros((n, n))
+    for j in range(n):
+        if n == 4 and j == 2:
+            continue  # the 2D model requires a zero out-of-plane strain increment
+        e = np.zeros(n)
+        e[j] = h
+        sp, _, _ = point.trial(deps + e)
+        sm, _, _ = point.trial(deps - e)
+        d[:, j] = (sp - sm)/(2*h)
+    return d
+
+
 def loaded_point(material, p0=200e3, axial_strain=0.01, steps=100):
     """A point after a drained biaxial compression to `axial_strain` (sliding contacts)."""
     for point in drained_biaxial_states(material, p0, axial_strain, steps):  # noqa: B007

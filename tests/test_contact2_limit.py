@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import load_testing_module
+from conftest import fd_tangent, load_testing_module
 
 _testing = load_testing_module()
 
@@ -121,18 +121,6 @@ def test_simple_shear_opens_contact2_and_stays_compressive():
                                    f["n1"][o2]*np.sin(f["alpha"][o2])
                                    - f["t1"][o2]*np.cos(f["alpha"][o2]), rtol=1e-9)
     assert most >= 8, most
-
-
-def fd_tangent(point, deps, h):
-    """Central finite difference of the stress returned by one UMAT call (in-plane columns)."""
-    d = np.zeros((4, 4))
-    for j in (0, 1, 3):
-        e = np.zeros(4)
-        e[j] = h
-        sp, _, _ = point.trial(deps + e)
-        sm, _, _ = point.trial(deps - e)
-        d[:, j] = (sp - sm)/(2*h)
-    return d
 
 
 @pytest.mark.parametrize("de_sub", [0.0, 2e-6], ids=["one-sub-increment", "sub-incremented"])

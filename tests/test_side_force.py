@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import load_testing_module
+from conftest import fd_tangent, load_testing_module
 
 _testing = load_testing_module()
 
@@ -118,18 +118,6 @@ def test_drained_extension_gives_no_tension():
             assert side.sum() >= 3
             assert point.fraction_sliding >= side.sum()/point.material.ndir - 1e-12
     assert worst < 0.0
-
-
-def fd_tangent(point, deps, h):
-    """Central finite difference of the stress returned by one UMAT call (in-plane columns)."""
-    d = np.zeros((4, 4))
-    for j in (0, 1, 3):
-        e = np.zeros(4)
-        e[j] = h
-        sp, _, _ = point.trial(deps + e)
-        sm, _, _ = point.trial(deps - e)
-        d[:, j] = (sp - sm)/(2*h)
-    return d
 
 
 @pytest.mark.parametrize("de_sub", [0.0, 2e-6], ids=["one-sub-increment", "sub-incremented"])

@@ -3,22 +3,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import loaded_point
-
-
-def fd_tangent(point, deps, h):
-    """Central finite difference of the stress returned by one UMAT call."""
-    n = point.ntens
-    d = np.zeros((n, n))
-    for j in range(n):
-        if n == 4 and j == 2:
-            continue  # the 2D model requires a zero out-of-plane strain increment
-        e = np.zeros(n)
-        e[j] = h
-        sp, _, _ = point.trial(deps + e)
-        sm, _, _ = point.trial(deps - e)
-        d[:, j] = (sp - sm)/(2*h)
-    return d
+from conftest import fd_tangent, loaded_point
 
 
 def assert_tangent(point, deps, h=1e-8, rtol=1e-7):
