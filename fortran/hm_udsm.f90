@@ -49,7 +49,7 @@ module hm_udsm
 
   public :: udsm_user_mod, udsm_user_mod_c, udsm_param_count, udsm_statevar_count, udsm_model_count
   public :: udsm_model_name, udsm_param_name, udsm_param_unit, udsm_statevar_name
-  public :: udsm_statevar_unit
+  public :: udsm_statevar_unit, udsm_put_string
 
 contains
 
@@ -343,6 +343,19 @@ contains
     if (imod < 0 .or. ivar < 0) unit = pascal('')
   end function udsm_statevar_unit
 
+  !> A Fortran string into a PLAXIS Character*255 buffer passed as char[255] (blank padded).
+  pure subroutine udsm_put_string(t, buf)
+    use, intrinsic :: iso_c_binding, only: c_char
+    character(len=*), intent(in) :: t                  !! the text
+    character(kind=c_char), intent(out) :: buf(255)    !! PLAXIS string (Character*255)
+    character(len=255) :: p
+    integer :: i
+    p = t
+    do i = 1, 255
+      buf(i) = p(i:i)
+    end do
+  end subroutine udsm_put_string
+
 end module hm_udsm
 
 ! ---------------------------------------------------------------------------------------------
@@ -438,74 +451,49 @@ end subroutine udsm_export_getmodelcount
 
 subroutine udsm_export_getmodelname(imod, buf) bind(C, name='getmodelname')
   use, intrinsic :: iso_c_binding, only: c_char, c_int
-  use hm_udsm, only: udsm_model_name
+  use hm_udsm, only: udsm_model_name, udsm_put_string
   implicit none
   integer(c_int), intent(in) :: imod  !! model number
   character(kind=c_char), intent(inout) :: buf(255)  !! PLAXIS string (Character*255)
-  character(len=255) :: t
-  integer :: i
-  t = udsm_model_name(imod)
-  do i = 1, 255
-    buf(i) = t(i:i)
-  end do
+  call udsm_put_string(udsm_model_name(imod), buf)
 end subroutine udsm_export_getmodelname
 
 subroutine udsm_export_getparamname(imod, i1, buf) bind(C, name='getparamname')
   use, intrinsic :: iso_c_binding, only: c_char, c_int
-  use hm_udsm, only: udsm_param_name
+  use hm_udsm, only: udsm_param_name, udsm_put_string
   implicit none
   integer(c_int), intent(in) :: imod  !! model number
   integer(c_int), intent(in) :: i1    !! parameter or state variable number
   character(kind=c_char), intent(inout) :: buf(255)  !! PLAXIS string (Character*255)
-  character(len=255) :: t
-  integer :: i
-  t = udsm_param_name(imod, i1)
-  do i = 1, 255
-    buf(i) = t(i:i)
-  end do
+  call udsm_put_string(udsm_param_name(imod, i1), buf)
 end subroutine udsm_export_getparamname
 
 subroutine udsm_export_getparamunit(imod, i1, buf) bind(C, name='getparamunit')
   use, intrinsic :: iso_c_binding, only: c_char, c_int
-  use hm_udsm, only: udsm_param_unit
+  use hm_udsm, only: udsm_param_unit, udsm_put_string
   implicit none
   integer(c_int), intent(in) :: imod  !! model number
   integer(c_int), intent(in) :: i1    !! parameter or state variable number
   character(kind=c_char), intent(inout) :: buf(255)  !! PLAXIS string (Character*255)
-  character(len=255) :: t
-  integer :: i
-  t = udsm_param_unit(imod, i1)
-  do i = 1, 255
-    buf(i) = t(i:i)
-  end do
+  call udsm_put_string(udsm_param_unit(imod, i1), buf)
 end subroutine udsm_export_getparamunit
 
 subroutine udsm_export_getstatevarname(imod, i1, buf) bind(C, name='getstatevarname')
   use, intrinsic :: iso_c_binding, only: c_char, c_int
-  use hm_udsm, only: udsm_statevar_name
+  use hm_udsm, only: udsm_statevar_name, udsm_put_string
   implicit none
   integer(c_int), intent(in) :: imod  !! model number
   integer(c_int), intent(in) :: i1    !! parameter or state variable number
   character(kind=c_char), intent(inout) :: buf(255)  !! PLAXIS string (Character*255)
-  character(len=255) :: t
-  integer :: i
-  t = udsm_statevar_name(imod, i1)
-  do i = 1, 255
-    buf(i) = t(i:i)
-  end do
+  call udsm_put_string(udsm_statevar_name(imod, i1), buf)
 end subroutine udsm_export_getstatevarname
 
 subroutine udsm_export_getstatevarunit(imod, i1, buf) bind(C, name='getstatevarunit')
   use, intrinsic :: iso_c_binding, only: c_char, c_int
-  use hm_udsm, only: udsm_statevar_unit
+  use hm_udsm, only: udsm_statevar_unit, udsm_put_string
   implicit none
   integer(c_int), intent(in) :: imod  !! model number
   integer(c_int), intent(in) :: i1    !! parameter or state variable number
   character(kind=c_char), intent(inout) :: buf(255)  !! PLAXIS string (Character*255)
-  character(len=255) :: t
-  integer :: i
-  t = udsm_statevar_unit(imod, i1)
-  do i = 1, 255
-    buf(i) = t(i:i)
-  end do
+  call udsm_put_string(udsm_statevar_unit(imod, i1), buf)
 end subroutine udsm_export_getstatevarunit
