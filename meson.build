@@ -91,27 +91,27 @@ fortranobject_c = files(np_dirs[1] / 'fortranobject.c')
 
 # ------------------------------------------ the Fortran kernel (built once) ---
 kernel_sources = files(
-  'fortran/hm_kinds.f90',
-  'fortran/hm_status.f90',
-  'fortran/hm_substep.f90',
-  'fortran/hm_sphere.f90',
-  'fortran/hm_props.f90',
-  'fortran/hm_state.f90',
-  'fortran/hm_directions.f90',
-  'fortran/hm_hexagon.f90',
-  'fortran/hm_hmodel.f90',
-  'fortran/hm_contact.f90',
-  'fortran/hm_microdir.f90',
-  'fortran/hm_material.f90',
-  'fortran/hm_umat.f90',
-  'fortran/umat.f90',
-  'fortran/hm_capi.f90',
-  'fortran/hm_pointdriver.f90',
+  'fortran/core/hm_kinds.f90',
+  'fortran/core/hm_status.f90',
+  'fortran/core/hm_substep.f90',
+  'fortran/rules/hm_sphere.f90',
+  'fortran/material/hm_props.f90',
+  'fortran/material/hm_state.f90',
+  'fortran/rules/hm_circle.f90',
+  'fortran/models/hmodel/hmod_hexagon.f90',
+  'fortran/models/hmodel/hmod_physics.f90',
+  'fortran/models/microdir/mdir_contact.f90',
+  'fortran/models/microdir/mdir_physics.f90',
+  'fortran/material/hm_material.f90',
+  'fortran/abi/hm_umat.f90',
+  'fortran/abi/umat.f90',
+  'fortran/abi/hm_capi.f90',
+  'fortran/driver/hm_pointdriver.f90',
 )
 pkg_dir = py.get_install_dir() / 'hmicro'
 # Installed too (hmicro/libhmcore.a): `hmicro calculix build` links it into ccx.
 # The PLAXIS-format UDSM entry: in the library, not in the Abaqus single-file source.
-udsm_sources = files('fortran/hm_udsm.f90')
+udsm_sources = files('fortran/abi/hm_udsm.f90')
 hm_core_lib = static_library('hmcore',
   kernel_sources + udsm_sources,
   pic: true,
@@ -122,7 +122,7 @@ hm_core_lib = static_library('hmcore',
 
 # ------------------------------------------------- f2py extension module -----
 kernel_c = custom_target('_kernel_f2py',
-  input: ['fortran/hm_f2py.f90', 'fortran/hm.f2cmap'],
+  input: ['fortran/abi/hm_f2py.f90', 'fortran/abi/hm.f2cmap'],
   output: ['_kernelmodule.c', '_kernel-f2pywrappers.f'],
   command: [py, '-m', 'numpy.f2py', '@INPUT0@',
             '-m', '_kernel', '--lower',
@@ -132,7 +132,7 @@ kernel_c = custom_target('_kernel_f2py',
 
 py.extension_module('_kernel',
   kernel_c,
-  'fortran/hm_f2py.f90',
+  'fortran/abi/hm_f2py.f90',
   fortranobject_c,
   include_directories: inc_np,
   c_args: f2py_cflags,
@@ -145,11 +145,11 @@ py.extension_module('_kernel',
 )
 
 # ------------------- test-only module hmicro._testing (-Dtesting=true) -------
-# Benchmark loops, the plain explicit speed references (fortran/hm_reference.f90) and test
+# Benchmark loops, the plain explicit speed references (fortran/testing/hm_reference.f90) and test
 # hooks: compiled with the kernel's flags in the same build, never part of the kernel library.
 if get_option('testing')
   testing_c = custom_target('_testing_f2py',
-    input: ['fortran/hm_f2py_testing.f90', 'fortran/hm.f2cmap'],
+    input: ['fortran/testing/hm_f2py_testing.f90', 'fortran/abi/hm.f2cmap'],
     output: ['_testingmodule.c', '_testing-f2pywrappers.f'],
     command: [py, '-m', 'numpy.f2py', '@INPUT0@',
               '-m', '_testing', '--lower',
@@ -158,9 +158,9 @@ if get_option('testing')
   )
   py.extension_module('_testing',
     testing_c,
-    'fortran/hm_reference.f90',
-    'fortran/hm_testing.f90',
-    'fortran/hm_f2py_testing.f90',
+    'fortran/testing/hm_reference.f90',
+    'fortran/testing/hm_testing.f90',
+    'fortran/testing/hm_f2py_testing.f90',
     fortranobject_c,
     include_directories: inc_np,
     c_args: f2py_cflags,
@@ -174,7 +174,7 @@ if get_option('testing')
 endif
 
 # ------------------------- shared library for FE hosts (umat_, hmicro_umat) ---
-# The PLAXIS-format UDSM (fortran/hm_udsm.f90) is exported from the same library. gfortran
+# The PLAXIS-format UDSM (fortran/abi/hm_udsm.f90) is exported from the same library. gfortran
 # defines its lower-case names (Kratos: user_mod, getparamcount, getstatevarcount); the
 # spellings PLAXIS looks up are linker aliases (gfortran refuses binding labels that differ
 # only in case).
@@ -202,10 +202,10 @@ shared_library('hmicro_umat',
 )
 
 # Kratos GeoMechanics: its UMAT laws pass the shear in Kratos' order (xy, yz, xz). This
-# library's umat_ (fortran/umat_kratos.f90) swaps 13/23 around the same kernel; the archive
+# library's umat_ (fortran/abi/umat_kratos.f90) swaps 13/23 around the same kernel; the archive
 # member with the standard umat_ is not pulled in (link_with, not link_whole).
 shared_library('hmicro_kratos',
-  'fortran/umat_kratos.f90',
+  'fortran/abi/umat_kratos.f90',
   fortran_args: core_fflags,
   link_with: hm_core_lib,
   link_language: 'fortran',
@@ -217,7 +217,7 @@ shared_library('hmicro_kratos',
 # ------------------------------ C header, single-file Abaqus source ----------
 install_data('include/hmicro.h', install_dir: pkg_dir / 'include')
 custom_target('abaqus_single_file',
-  input: ['tools/amalgamate.py'] + kernel_sources + files('fortran/umat_abaqus.f90'),
+  input: ['tools/amalgamate.py'] + kernel_sources + files('fortran/abi/umat_abaqus.f90'),
   output: 'hmicro_umat_abaqus.f',
   command: [py, '@INPUT0@', '--output', '@OUTPUT@', '--version', meson.project_version(), '@INPUT@'],
   install: true,

@@ -4,7 +4,7 @@ Kernel: a compiled loop of UMAT calls (hmicro._testing.hm_bench: umat_core, i.e.
 translation layer, validation, the material update with its consistent tangent), each from the
 same sliding state with the same small loading increment.
 Reference: a compiled loop of the straightforward explicit update of the same hexagons, without
-a tangent (hmicro._testing.hm_bench_reference, fortran/hm_reference.f90: Eq. 20 linearised and
+a tangent (hmicro._testing.hm_bench_reference, fortran/testing/hm_reference.f90: Eq. 20 linearised and
 solved per hexagon, built in the same build with the same flags), with the same copies per call.
 
 Each figure is the minimum over interleaved repetitions (kernel, reference, kernel, ...): the

@@ -1,7 +1,7 @@
 """Benchmark of the microdirectional model (MODEL = 2): microseconds per UMAT call and
 nanoseconds per direction update (one contact step of one direction in one sub-increment), and
 the ratio to a plain explicit update of the same directions without a tangent and without the
-cone (hmicro._testing.hm_bench_reference, fortran/hm_reference.f90), compiled in the same build.
+cone (hmicro._testing.hm_bench_reference, fortran/testing/hm_reference.f90), compiled in the same build.
 
 The calls are looped in Fortran (hmicro._testing.hm_bench: the UMAT translation layer and the
 material update, from the same state with the same increment each time), so Python overhead is

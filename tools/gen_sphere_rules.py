@@ -1,4 +1,4 @@
-"""Generate fortran/hm_sphere.f90: Lebedev rules restricted to the half sphere.
+"""Generate fortran/rules/hm_sphere.f90: Lebedev rules restricted to the half sphere.
 
 Source of the rules: scipy.integrate.lebedev_rule (SciPy >= 1.15, tables of V. I. Lebedev and
 D. N. Laikov, 1999). Each rule is antipodally symmetric (the octahedral group contains the
@@ -8,7 +8,7 @@ coordinate in the order (z, y, x) is positive. Weights are normalised to sum to 
 sum_k w_k f(n_k) is the mean of f over the sphere. The generated module is checked here (even
 monomials to the rule's degree) and again by tests/test_microdir.py through the kernel.
 
-Run:  python3 tools/gen_sphere_rules.py > fortran/hm_sphere.f90
+Run:  python3 tools/gen_sphere_rules.py > fortran/rules/hm_sphere.f90
 """
 from math import prod
 

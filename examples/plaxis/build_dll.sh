@@ -9,8 +9,10 @@ root="$(cd "$here/../.." && pwd)"
 out="${1:-hmicro_udsm.dll}"
 FC="${FC:-x86_64-w64-mingw32-gfortran}"
 src=()
-for f in hm_kinds hm_status hm_substep hm_sphere hm_props hm_state hm_directions hm_hexagon \
-         hm_hmodel hm_contact hm_microdir hm_material hm_umat umat hm_udsm; do
+for f in core/hm_kinds core/hm_status core/hm_substep rules/hm_sphere material/hm_props \
+         material/hm_state rules/hm_circle models/hmodel/hmod_hexagon models/hmodel/hmod_physics \
+         models/microdir/mdir_contact models/microdir/mdir_physics material/hm_material \
+         abi/hm_umat abi/umat abi/hm_udsm; do
   src+=("$root/fortran/$f.f90")
 done
 tmp="$(mktemp -d)"

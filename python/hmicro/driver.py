@@ -21,7 +21,7 @@ engineering shear strain for 12. Stresses in the material's stress unit (Pa for
 increments); ``relative=True`` makes them changes from the start of the step.
 
 Algorithm for one increment (what matmodlab2's ``run_step`` does, with constraints), solved in
-the kernel's point driver (``fortran/hm_pointdriver.f90``, ``hmicro._kernel.hm_mixed_step``)
+the kernel's point driver (``fortran/driver/hm_pointdriver.f90``, ``hmicro._kernel.hm_mixed_step``)
 for whole runs of increments, so that a lab test costs little more than its UMAT calls:
 
 * unknowns x = strain increments of the 'S' and 'F' components; the 'E' increments are known;
@@ -61,7 +61,7 @@ __all__ = ["Step", "Driver", "DriverError", "run", "COMPONENTS", "COMPONENTS_3D"
 COMPONENTS = ("11", "22", "12")
 _VOIGT = (0, 1, 3)
 _NTENS, _NDI, _NSHR = 4, 3, 1
-#: point-driver status codes of the kernel (fortran/hm_pointdriver.f90)
+#: point-driver status codes of the kernel (fortran/driver/hm_pointdriver.f90)
 _DRV_NO_CONVERGENCE, _DRV_SINGULAR = 101, 102
 #: Components addressed by a 3D step (NTENS = 6 Voigt order, positions 0 ... 5).
 COMPONENTS_3D = ("11", "22", "33", "12", "13", "23")

@@ -6,7 +6,7 @@
 !>     g = 2 r_g N_v F   (directional force, stress),   v = u / (2 r_g)   (strain),
 !> with N_v the number of contacts per unit volume. Then Eq. 4 reads dv = deps . n, and Eq. 5
 !> becomes dg_n = E_n dv_n, dg_t = E_t dv_t with E_n = kn (2 r_g)^2 N_v, E_t = kt (2 r_g)^2 N_v
-!> (see hm_microdir for the contact density factor DENS = (2 r_g)^2 N_v).
+!> (see mdir_physics for the contact density factor DENS = (2 r_g)^2 N_v).
 !>
 !> Normal part (Eq. 5a), compression positive: gn <- gn + E_n dv_n, integrated exactly, so gn is
 !> E_n times the accumulated overlap. A negative gn is a gap: the contact is open and carries no
@@ -16,7 +16,7 @@
 !>     gt  = min(|gt*|, tan(phi_g) gn) gt*/|gt*|  (vector Coulomb projection, on the end-of-step
 !>           normal force gn = gn_old + E_n dv_n, as Eq. 5b writes it),
 !> and gt = 0 while the contact is open (it restarts from zero when it closes).
-module hm_contact
+module mdir_contact
   use hm_kinds, only: wp
   implicit none
   private
@@ -87,4 +87,4 @@ contains
     dzdv(2:3, 1) = cp%mu*u*cp%en
   end subroutine contact_step
 
-end module hm_contact
+end module mdir_contact

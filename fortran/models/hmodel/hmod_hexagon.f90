@@ -71,7 +71,7 @@
 !> Love formula for the hexagon (Eqs 22-23), written with the external forces 2 N2 on the
 !> axis grains and F2 = N1 sin(alpha) - T1 cos(alpha) on each side grain:
 !>     v s1 = 2 N2 l1,   v s2 = 2 F2 l2,   v = h l2 (l1 + d2) / 2  (branch-hexagon area times h).
-module hm_hexagon
+module hmod_hexagon
   use hm_kinds, only: wp, pi
   implicit none
   private
@@ -958,7 +958,7 @@ contains
     r%dv(2) = r%dv(2) + 0.5_wp*p%h*(l1 + d2)
   end subroutine open_hexagon
 
-  !> REGIME_* of a stored hexagon state (for reports such as hm_hmodel:hmodel_fabric; not used
+  !> REGIME_* of a stored hexagon state (for reports such as hmod_physics:hmodel_fabric; not used
   !> by the solves, which know their regime): open if contact 1 carries no force (the hexagon
   !> carries nothing; with contact 2 open alone it carries F2, module header), sliding on
   !> the side-force limit (F2 = 0 within a relative 1e-12, where it is tighter than Coulomb) or
@@ -1042,4 +1042,4 @@ contains
     if (ok .and. f2 < 0.0_wp) t = n1*s/c
   end subroutine hex_init
 
-end module hm_hexagon
+end module hmod_hexagon

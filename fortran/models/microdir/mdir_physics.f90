@@ -13,7 +13,7 @@
 !> r_g and N_v separately do not matter.
 !>
 !> Kinematics (Eq. 4): dv = du/(2 r_g) = deps . n, split into dv_n = n.deps.n and
-!> dv_t = (t1.deps.n, t2.deps.n). Contact law (Eq. 5): hm_contact.
+!> dv_t = (t1.deps.n, t2.deps.n). Contact law (Eq. 5): mdir_contact.
 !>
 !> Fabric [choice]: d omegar / omegar = LAMBDA deps_nn (deps_nn = n.deps.n, compression
 !> positive: the density grows along contractive, shrinks along dilative directions), integrated
@@ -30,7 +30,7 @@
 !> smeared over one direction cell (cone_fraction): a direction whose cell straddles it takes
 !> the fraction of its increment that lies outside, so that the response depends continuously
 !> on THETA_E and on the axis instead of jumping as directions cross the boundary.
-module hm_microdir
+module mdir_physics
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_INADMISSIBLE_INITIAL, HM_ERR_INITIAL_STRESS, &
                        HM_ERR_NO_CONVERGENCE
@@ -40,7 +40,7 @@ module hm_microdir
                       md_block_start
   use hm_sphere, only: sphere_rule
   use hm_substep, only: substep_count
-  use hm_contact, only: contact_params, contact_step, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
+  use mdir_contact, only: contact_params, contact_step, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
   implicit none
   private
 
@@ -305,7 +305,7 @@ contains
   !> The increment is split into NSUB equal sub-increments (microdir_substeps). In each, the
   !> cone axis a is evaluated from the accumulated strain at its end; direction k takes the
   !> fraction (1 - f_k) of its increment, f_k the part of its cell inside the cone
-  !> (cone_fraction: 1 deep inside, extinct; 0 outside), through the contact step of hm_contact,
+  !> (cone_fraction: 1 deep inside, extinct; 0 outside), through the contact step of mdir_contact,
   !> and its density grows by exp(LAMBDA (1 - f_k) dv_n / NSUB). The sensitivities of
   !> (gn, gt1, gt2, omegar) to the strain increment are carried through the sub-increments,
   !> including those of f_k through the axis (first-order perturbation of the eigenvector,
@@ -552,4 +552,4 @@ contains
     end do
   end subroutine microdir_fabric
 
-end module hm_microdir
+end module mdir_physics

@@ -12,9 +12,9 @@ module hm_material
                       DE_MAX_MAX, IP_KN, IP_KT, IP_RG, IP_LAMBDA_H, IP_ALPHA_BIRTH, JP_KN, JP_KT, JP_DENS
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, nstatv_hmicro, nstatv_microdir, &
                       hmodel_state_ok, microdir_state_ok, state_name, md_state_name
-  use hm_hmodel, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio, &
+  use hmod_physics, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio, &
                        strain_emax_2d
-  use hm_microdir, only: microdir_init, microdir_update, microdir_substeps, strain_emax
+  use mdir_physics, only: microdir_init, microdir_update, microdir_substeps, strain_emax
   use hm_substep, only: MAX_SUB
   implicit none
   private
@@ -198,7 +198,7 @@ contains
       end if
     end if
     ! The update works on a copy of the state it needs (not of the whole STATEV: a host may pass
-    ! more), on the heap: this model's per-direction work arrays are large (hm_microdir).
+    ! more), on the heap: this model's per-direction work arrays are large (mdir_physics).
     allocate (st(need), stat=ierr)
     if (ierr /= 0) then
       status = HM_ERR_NO_CONVERGENCE
@@ -351,7 +351,7 @@ contains
   end subroutine first_update
 
   !> Range of alpha_0 for which an isotropic state has admissible forces (|T1| <= tan(phi_g) N1):
-  !> bisection on the closed form of hm_hmodel:isotropic_ratio. Returns amin > amax if empty.
+  !> bisection on the closed form of hmod_physics:isotropic_ratio. Returns amin > amax if empty.
   pure subroutine admissible_alpha0_range(mu, amin, amax)
     real(wp), intent(in) :: mu           !! tan(phi_g)
     real(wp), intent(out) :: amin, amax  !! admissible range of alpha_0 (rad)

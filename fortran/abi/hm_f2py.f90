@@ -158,7 +158,7 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
   use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
   use hm_props, only: hm_params, params_from_props
   use hm_state, only: nstatv_hmicro, state_header_ok
-  use hm_hmodel, only: hmodel_fabric
+  use hmod_physics, only: hmodel_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
   real(wp), intent(in) :: props(nprops), statev(nstatv)
@@ -233,7 +233,7 @@ subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega,
   use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
   use hm_props, only: md_params, md_params_from_props
   use hm_state, only: nstatv_microdir, state_header_ok
-  use hm_microdir, only: microdir_fabric
+  use mdir_physics, only: microdir_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
   real(wp), intent(in) :: props(nprops), statev(nstatv)

@@ -6,7 +6,7 @@
 !> pn(k, :) = (n1^2, n2^2, n1 n2) of n (x) n (one column per component, so that loops over the
 !> directions read contiguous memory), so that n.deps.n = pn . (deps11, deps22, gamma12) with
 !> engineering shear; t (x) t = (1, 1, 0) - pn.
-module hm_directions
+module hm_circle
   use hm_kinds, only: wp, pi
   implicit none
   private
@@ -53,4 +53,4 @@ contains
     w = 1.0_wp/real(ndir, wp)
   end subroutine circle_directions
 
-end module hm_directions
+end module hm_circle

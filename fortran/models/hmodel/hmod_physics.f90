@@ -1,16 +1,16 @@
 !> The H-microdirectional material (paper section 3): the loop over hexagon directions,
 !> sub-increments, Love averaging (Eq. 21) and the consistent tangent, plus the initial state.
 !> Internal convention: compression positive, in-plane Voigt (11, 22, 12), engineering shear.
-module hm_hmodel
+module hmod_physics
   use hm_kinds, only: wp, pi, finite
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
   use hm_props, only: hm_params, HM_MODEL_HMICRO
   use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, IS_VOID, IS_FRAC_SLIDE, IS_FRAC_OPEN, IS_NSUB, &
                       IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, IB_W, block_start
-  use hm_directions, only: circle_directions
+  use hm_circle, only: circle_directions
   use hm_substep, only: substep_count
-  use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
+  use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
                         REGIME_OPEN, REGIME_STICK, hex_regime
   implicit none
   private
@@ -112,7 +112,7 @@ contains
         else if (.not. ok) then
           status = HM_ERR_INADMISSIBLE_INITIAL
           info = [real(k, wp), 180.0_wp*real(k - 1, wp)/real(n, wp), ratio, par%mu]
-          ! refused for a tensile side force (hm_hexagon: the side-force limit): -tan(alpha_0)
+          ! refused for a tensile side force (hmod_hexagon: the side-force limit): -tan(alpha_0)
           if (side) info(4) = -s0/c0
           return
         end if
@@ -1076,4 +1076,4 @@ contains
     end do
   end subroutine hmodel_fabric
 
-end module hm_hmodel
+end module hmod_physics

@@ -37,7 +37,7 @@ end subroutine hm_bench
 !> sensitivities with respect to l1, l2), so that a test can hold them to each other.
 subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb, rs, okb, oks)
   use hm_kinds, only: wp
-  use hm_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, expm_small
+  use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, expm_small
   implicit none
   integer, intent(in) :: n
   real(wp), intent(in) :: kn, kt, mu, d0, h

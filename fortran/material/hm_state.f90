@@ -30,7 +30,7 @@
 !> d1 = l2/(2 sin alpha), d2 = l1 - 2 d1 cos alpha (Eqs 15-18, overlaps tracked exactly).
 !>
 !> Microdirectional model (MODEL = 2): a header of 18 values, then four blocks of NDIR values.
-!> Directional forces are scaled, g = 2 r_g N_v F (stress units, see hm_contact).
+!> Directional forces are scaled, g = 2 r_g N_v F (stress units, see mdir_contact).
 !>
 !> | index                   | name        | unit   | meaning                                        |
 !> |-------------------------|-------------|--------|------------------------------------------------|
