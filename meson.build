@@ -91,18 +91,33 @@ fortranobject_c = files(np_dirs[1] / 'fortranobject.c')
 
 # ------------------------------------------ the Fortran kernel (built once) ---
 kernel_sources = files(
+  # core/: kinds, status codes, text of numbers, tensor maths, sub-stepping
   'fortran/core/hm_kinds.f90',
   'fortran/core/hm_status.f90',
+  'fortran/core/hm_text.f90',
+  'fortran/core/hm_tensor.f90',
   'fortran/core/hm_substep.f90',
-  'fortran/rules/hm_sphere.f90',
-  'fortran/material/hm_props.f90',
-  'fortran/material/hm_state.f90',
+  # rules/: the direction rules on the circle and on the half sphere
   'fortran/rules/hm_circle.f90',
+  'fortran/rules/hm_sphere.f90',
+  # material/: the checks every model shares and the model contract
+  'fortran/material/hm_checks.f90',
+  'fortran/material/hm_contract.f90',
+  # models/: one folder per model (props, state, physics, the contract's type)
+  'fortran/models/elastic/elas_model.f90',
+  'fortran/models/hmodel/hmod_props.f90',
+  'fortran/models/hmodel/hmod_state.f90',
   'fortran/models/hmodel/hmod_hexagon.f90',
   'fortran/models/hmodel/hmod_physics.f90',
+  'fortran/models/hmodel/hmod_model.f90',
+  'fortran/models/microdir/mdir_props.f90',
+  'fortran/models/microdir/mdir_state.f90',
   'fortran/models/microdir/mdir_contact.f90',
   'fortran/models/microdir/mdir_physics.f90',
+  'fortran/models/microdir/mdir_model.f90',
+  # material/: the registry (the one entry of every boundary)
   'fortran/material/hm_material.f90',
+  # abi/: the thin translation layers (UMAT, C); driver/: mixed control of a point
   'fortran/abi/hm_umat.f90',
   'fortran/abi/umat.f90',
   'fortran/abi/hm_capi.f90',

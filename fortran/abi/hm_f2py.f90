@@ -41,39 +41,6 @@ subroutine hm_trial(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprops
   call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
 end subroutine hm_trial
 
-!> Many UMAT calls on one material point along a strain-increment path (strain control),
-!> stopping at the first failure: stresses(:, j) after increment j; nok increments done.
-subroutine hm_strain_path(stress, statev, dstrans, props, ntens, nstatv, nprops, nsteps, ndi, &
-                          nshr, stresses, statevs_last, nok, status, info)
-  use hm_kinds, only: wp
-  use hm_status, only: HM_OK
-  use hm_umat, only: umat_core
-  implicit none
-  integer, intent(in) :: ntens, nstatv, nprops, nsteps, ndi, nshr
-  real(wp), intent(inout) :: stress(ntens)              !! STRESS, updated
-  real(wp), intent(inout) :: statev(nstatv)             !! STATEV, updated
-  real(wp), intent(in) :: dstrans(ntens, nsteps)        !! increments
-  real(wp), intent(in) :: props(nprops)                 !! PROPS
-  real(wp), intent(out) :: stresses(ntens, nsteps)      !! stress after each increment
-  real(wp), intent(out) :: statevs_last(nstatv)         !! copy of the final state
-  integer, intent(out) :: nok                           !! increments performed
-  integer, intent(out) :: status                        !! status of the last call
-  real(wp), intent(out) :: info(4)                      !! details for hm_message
-  real(wp) :: dd(ntens, ntens)
-  integer :: j, nsub
-  stresses = 0.0_wp
-  nok = 0
-  status = HM_OK
-  info = 0.0_wp
-  do j = 1, nsteps
-    call umat_core(stress, statev, dd, dstrans(:, j), props, ndi, nshr, nsub, status, info)
-    if (status /= HM_OK) exit
-    stresses(:, j) = stress
-    nok = j
-  end do
-  statevs_last = statev
-end subroutine hm_strain_path
-
 !> Message for a status code.
 subroutine hm_message(status, info, props, nprops, msg)
   use hm_kinds, only: wp
@@ -96,27 +63,78 @@ subroutine hm_status_info(status, name, recoverable)
   recoverable = merge(1, 0, hm_status_recoverable(status))
 end subroutine hm_status_info
 
-!> Number of PROPS a model reads.
+!> Number of PROPS a model reads (0 for an id not in use).
 subroutine hm_nprops(model, n)
-  use hm_props, only: nprops_of_model
+  use hm_contract, only: model_info
+  use hm_material, only: material_info
   implicit none
   integer, intent(in) :: model
   integer, intent(out) :: n
-  n = nprops_of_model(model)
+  type(model_info) :: mi
+  mi = material_info(model)
+  n = max(0, mi%nprops_max)
 end subroutine hm_nprops
+
+!> The models of the registry: title, PROPS needed and read, named STATEV header entries and
+!> dimension (2: plane strain, 3: 3D) of model `model`; found = 0 for an id not in use.
+subroutine hm_model_info(model, title, nprops_min, nprops_max, nheader, dims, found)
+  use hm_contract, only: model_info
+  use hm_material, only: material_info
+  implicit none
+  integer, intent(in) :: model
+  character(len=60), intent(out) :: title
+  integer, intent(out) :: nprops_min, nprops_max, nheader, dims, found
+  type(model_info) :: mi
+  mi = material_info(model)
+  title = mi%title
+  nprops_min = mi%nprops_min
+  nprops_max = mi%nprops_max
+  nheader = mi%nheader
+  dims = mi%dims
+  found = merge(1, 0, mi%id >= 0)
+end subroutine hm_model_info
+
+!> The largest model id of the registry.
+subroutine hm_model_id_max(n)
+  use hm_material, only: MODEL_ID_MAX
+  implicit none
+  integer, intent(out) :: n
+  n = MODEL_ID_MAX
+end subroutine hm_model_id_max
 
 !> Name, unit and description of PROPS(i) of a model.
 subroutine hm_prop_info(model, i, name, unit, desc)
-  use hm_props, only: prop_name, prop_unit, prop_desc
+  use hm_material, only: material_prop_info
   implicit none
   integer, intent(in) :: model, i
   character(len=12), intent(out) :: name
   character(len=16), intent(out) :: unit
   character(len=80), intent(out) :: desc
-  name = prop_name(model, i)
-  unit = prop_unit(model, i)
-  desc = prop_desc(model, i)
+  call material_prop_info(model, i, name, unit, desc)
 end subroutine hm_prop_info
+
+!> Validate PROPS and return the STATEV layout they imply: entries, directions, cohorts.
+subroutine hm_layout(props, nprops, nstatv, ndir, ncoh, status, info)
+  use hm_kinds, only: wp
+  use hm_material, only: material_layout
+  implicit none
+  integer, intent(in) :: nprops
+  real(wp), intent(in) :: props(nprops)
+  integer, intent(out) :: nstatv, ndir, ncoh, status
+  real(wp), intent(out) :: info(4)
+  call material_layout(props, nstatv, ndir, ncoh, status, info)
+end subroutine hm_layout
+
+!> Name, unit and meaning of STATEV(i) of a model for a layout (ndir, ncoh) of hm_layout.
+subroutine hm_state_info(model, i, ndir, ncoh, name, unit, desc)
+  use hm_material, only: material_state_info
+  implicit none
+  integer, intent(in) :: model, i, ndir, ncoh
+  character(len=12), intent(out) :: name
+  character(len=16), intent(out) :: unit
+  character(len=80), intent(out) :: desc
+  call material_state_info(model, i, ndir, ncoh, name, unit, desc)
+end subroutine hm_state_info
 
 !> Validate PROPS and return the number of state variables they need.
 subroutine hm_nstatv(props, nprops, nstatv, status, info)
@@ -130,19 +148,10 @@ subroutine hm_nstatv(props, nprops, nstatv, status, info)
   call material_nstatv(props, nstatv, status, info)
 end subroutine hm_nstatv
 
-!> Name of STATEV(i) for ndir directions.
-subroutine hm_state_name(i, ndir, name)
-  use hm_state, only: state_name
-  implicit none
-  integer, intent(in) :: i, ndir
-  character(len=12), intent(out) :: name
-  name = state_name(i, ndir)
-end subroutine hm_state_name
-
 !> Admissible range of ALPHA0 (deg) under isotropic stress for a friction angle (deg).
 subroutine hm_alpha0_range(phi_g, amin, amax)
   use hm_kinds, only: wp, deg
-  use hm_material, only: admissible_alpha0_range
+  use hmod_model, only: admissible_alpha0_range
   implicit none
   real(wp), intent(in) :: phi_g
   real(wp), intent(out) :: amin, amax
@@ -156,8 +165,9 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
                      regime, e, status)
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
-  use hm_props, only: hm_params, params_from_props
-  use hm_state, only: nstatv_hmicro, state_header_ok
+  use hmod_props, only: hmod_params, hmod_params_from_props
+  use hmod_state, only: hmod_nstatv
+  use hm_checks, only: state_header_ok
   use hmod_physics, only: hmodel_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
@@ -165,13 +175,13 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
   real(wp), intent(out) :: theta(ndir), alpha(ndir), n1(ndir), t1(ndir), n2(ndir)
   real(wp), intent(out) :: d1(ndir), d2(ndir), e(ndir)
   integer, intent(out) :: regime(ndir), status
-  type(hm_params) :: par
+  type(hmod_params) :: par
   integer :: bad
   theta = 0.0_wp; alpha = 0.0_wp; n1 = 0.0_wp; t1 = 0.0_wp; n2 = 0.0_wp
   d1 = 0.0_wp; d2 = 0.0_wp; e = 0.0_wp; regime = 0
-  call params_from_props(props, par, status, bad)
+  call hmod_params_from_props(props, par, status, bad)
   if (status /= HM_OK) return
-  if (par%ndir /= ndir .or. nstatv < nstatv_hmicro(ndir)) then
+  if (par%ndir /= ndir .or. nstatv < hmod_nstatv(ndir)) then
     status = HM_ERR_NSTATV
     return
   end if
@@ -184,16 +194,13 @@ end subroutine hm_fabric
 
 !> Name of STATEV(i) of a model for ndir directions.
 subroutine hm_state_name_model(model, i, ndir, name)
-  use hm_props, only: HM_MODEL_MICRODIR
-  use hm_state, only: state_name, md_state_name
+  use hm_material, only: material_state_info
   implicit none
   integer, intent(in) :: model, i, ndir
   character(len=12), intent(out) :: name
-  if (model == HM_MODEL_MICRODIR) then
-    name = md_state_name(i, ndir)
-  else
-    name = state_name(i, ndir)
-  end if
+  character(len=16) :: unit
+  character(len=80) :: desc
+  call material_state_info(model, i, ndir, 1, name, unit, desc)
 end subroutine hm_state_name_model
 
 !> Number of half-sphere direction rules.
@@ -231,20 +238,21 @@ subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega,
                         incone, status)
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
-  use hm_props, only: md_params, md_params_from_props
-  use hm_state, only: nstatv_microdir, state_header_ok
+  use mdir_props, only: mdir_params, mdir_params_from_props
+  use mdir_state, only: mdir_nstatv
+  use hm_checks, only: state_header_ok
   use mdir_physics, only: microdir_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
   real(wp), intent(in) :: props(nprops), statev(nstatv)
   real(wp), intent(out) :: n(3, ndir), w(ndir), g(3, ndir), gn(ndir), omega(ndir), incone(ndir)
   integer, intent(out) :: regime(ndir), status
-  type(md_params) :: par
+  type(mdir_params) :: par
   integer :: bad
   n = 0.0_wp; w = 0.0_wp; g = 0.0_wp; gn = 0.0_wp; omega = 0.0_wp; regime = 0; incone = 0.0_wp
-  call md_params_from_props(props, par, status, bad)
+  call mdir_params_from_props(props, par, status, bad)
   if (status /= HM_OK) return
-  if (par%ndir /= ndir .or. nstatv < nstatv_microdir(ndir)) then
+  if (par%ndir /= ndir .or. nstatv < mdir_nstatv(ndir)) then
     status = HM_ERR_NSTATV
     return
   end if
@@ -282,9 +290,12 @@ end subroutine hm_mixed_step
 
 !> Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal, ncoh > 1).
 subroutine hm_state_name_coh(i, ndir, ncoh, name)
-  use hm_state, only: state_name
+  use hm_material, only: material_state_info
+  use hmod_props, only: HMOD_ID
   implicit none
   integer, intent(in) :: i, ndir, ncoh
   character(len=12), intent(out) :: name
-  name = state_name(i, ndir, ncoh)
+  character(len=16) :: unit
+  character(len=80) :: desc
+  call material_state_info(HMOD_ID, i, ndir, ncoh, name, unit, desc)
 end subroutine hm_state_name_coh

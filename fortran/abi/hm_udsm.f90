@@ -11,7 +11,7 @@
 !>   - PLAXIS 2D (plane strain) is the x-y plane, z out of plane; the H-model's plane 1-2 is
 !>     that x-y plane. All six components are always passed (NTENS = 6).
 !>   - D(6,6) is written in Fortran (column) order, as a Fortran UDSM does (Kratos:
-!>     IS_FORTRAN_UDSM = true).
+!>     HS_FORTRAN_UDSM = true).
 !>
 !> Model numbers: iMod = 1 is the H-microdirectional model (2D), iMod = 2 the microdirectional
 !> model (3D). The parameters are the UMAT's PROPS, PROPS(1) = MODEL included, so that one
@@ -35,17 +35,20 @@
 module hm_udsm
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_BAD_MODEL, hm_status_recoverable
-  use hm_props, only: nprops_fixed_host, prop_name, prop_unit, HM_MODEL_HMICRO, HM_MODEL_MICRODIR
-  use hm_state, only: NHEADER_HMICRO, NHEADER_MICRODIR, IS_INIT, IS_FRAC_SLIDE, JS_FRAC_SLIDE, &
-                      state_name, md_state_name
-  use hm_material, only: material_nstatv, material_message, HM_MSG_LEN
+  use hm_checks, only: S_INIT, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
+                       STATE_UNIT_LEN, STATE_DESC_LEN
+  use hm_contract, only: model_info
+  use hm_material, only: material_nstatv, material_message, material_info, material_prop_info, &
+                         material_state_info, HM_MSG_LEN
   use hm_umat, only: umat_core
   use, intrinsic :: iso_fortran_env, only: error_unit
   implicit none
   private
 
   integer, parameter :: PERM(6) = [1, 2, 3, 4, 6, 5]  !! PLAXIS <-> UMAT component order
-  integer, parameter :: N_MODELS = 2                  !! model numbers in this library
+  !> PLAXIS model numbers 1 .. N_MODELS are the kernel's model ids [choice: PLAXIS numbers
+  !> models from 1, so MODEL = 0, isotropic linear elasticity, is not offered: PLAXIS has its own]
+  integer, parameter :: N_MODELS = 2
 
   public :: udsm_user_mod, udsm_user_mod_c, udsm_param_count, udsm_statevar_count, udsm_model_count
   public :: udsm_model_name, udsm_param_name, udsm_param_unit, udsm_statevar_name
@@ -81,9 +84,10 @@ contains
     integer, intent(inout) :: iabort         !! 0 ok, 1 abort the calculation
     real(wp) :: s(6), de(6), dd(6, 6), info(4)
     integer :: np, n, status, nsub
+    type(model_info) :: mi
 
     iabort = 0
-    np = nprops_fixed_host(imod)
+    np = nprops_host(imod)
     if (np == 0) then
       call report(HM_ERR_BAD_MODEL, [real(imod, wp), 0.0_wp, 0.0_wp, 0.0_wp], props(1:1), &
                   idtask, iel, int, iabort)
@@ -98,7 +102,7 @@ contains
     case (1)
       if (nstat <= 0 .or. .not. present(stvar0)) return
       ! a state already built (INIT set: a later phase, a restart) is left as it is
-      if (stvar0(IS_INIT) /= 0.0_wp) then
+      if (stvar0(S_INIT) /= 0.0_wp) then
         if (present(stvar)) stvar(1:nstat) = stvar0(1:nstat)
         return
       end if
@@ -136,7 +140,11 @@ contains
       end if
       sig = s(PERM)
       ipl = 0
-      if (stvar(IS_FRAC_SLIDE) > 0.0_wp .or. stvar(JS_FRAC_SLIDE) > 0.0_wp) ipl = 1
+      mi = material_info(imod)
+      n = mi%islide
+      if (n > 0 .and. n <= nstat) then
+        if (stvar(n) > 0.0_wp) ipl = 1
+      end if
     case (3, 6)
       if (.not. present(stvar0) .or. nstat <= 0) then
         call no_state(sig0, props(1:np), idtask, iel, int, iabort)
@@ -267,7 +275,7 @@ contains
   subroutine udsm_param_count(imod, nparam)
     integer, intent(in) :: imod     !! model number
     integer, intent(out) :: nparam  !! number of parameters
-    nparam = nprops_fixed_host(imod)
+    nparam = nprops_host(imod)
   end subroutine udsm_param_count
 
   !> GetStateVarCount: the named header of the state (its per-direction blocks follow; the
@@ -275,9 +283,10 @@ contains
   subroutine udsm_statevar_count(imod, nvar)
     integer, intent(in) :: imod   !! model number
     integer, intent(out) :: nvar  !! number of named state variables
+    type(model_info) :: mi
     nvar = 0
-    if (imod == HM_MODEL_HMICRO) nvar = NHEADER_HMICRO
-    if (imod == HM_MODEL_MICRODIR) nvar = NHEADER_MICRODIR
+    mi = material_info(imod)
+    if (imod >= 1 .and. imod <= N_MODELS) nvar = max(0, mi%nheader)
   end subroutine udsm_statevar_count
 
   !> GetModelCount: the largest model number.
@@ -285,6 +294,15 @@ contains
     integer, intent(out) :: nmod  !! number of models
     nmod = N_MODELS
   end subroutine udsm_model_count
+
+  !> PROPS entries of PLAXIS model iMod (its fixed parameter table), 0 for a number not in use.
+  pure integer function nprops_host(imod)
+    integer, intent(in) :: imod   !! model number
+    type(model_info) :: mi
+    nprops_host = 0
+    mi = material_info(imod)
+    if (imod >= 1 .and. imod <= N_MODELS) nprops_host = max(0, mi%nprops_host)
+  end function nprops_host
 
   !> PLAXIS strings: the first character holds the length (a Pascal string), in a buffer
   !> of 255 characters (PLAXIS' Character*255), written no further.
@@ -300,39 +318,43 @@ contains
   pure function udsm_model_name(imod) result(name)
     integer, intent(in) :: imod              !! model number
     character(len=255) :: name
-    select case (imod)
-    case (HM_MODEL_HMICRO)
-      name = pascal('hmicro H-microdirectional (2D)')
-    case (HM_MODEL_MICRODIR)
-      name = pascal('hmicro microdirectional (3D)')
-    case default
-      name = pascal('not in use')
-    end select
+    type(model_info) :: mi
+    name = pascal('not in use')
+    mi = material_info(imod)
+    if (imod >= 1 .and. imod <= N_MODELS) name = pascal('hmicro '//trim(mi%title))
   end function udsm_model_name
 
   !> GetParamName: the PROPS name.
   pure function udsm_param_name(imod, iparam) result(name)
     integer, intent(in) :: imod, iparam      !! model and parameter numbers
     character(len=255) :: name
-    name = pascal(prop_name(imod, iparam))
+    character(len=PROP_NAME_LEN) :: pname
+    character(len=PROP_UNIT_LEN) :: punit
+    character(len=PROP_DESC_LEN) :: pdesc
+    call material_prop_info(imod, iparam, pname, punit, pdesc)
+    name = pascal(pname)
   end function udsm_param_name
 
   !> GetParamUnit: the PROPS unit.
   pure function udsm_param_unit(imod, iparam) result(unit)
     integer, intent(in) :: imod, iparam      !! model and parameter numbers
     character(len=255) :: unit
-    unit = pascal(prop_unit(imod, iparam))
+    character(len=PROP_NAME_LEN) :: pname
+    character(len=PROP_UNIT_LEN) :: punit
+    character(len=PROP_DESC_LEN) :: pdesc
+    call material_prop_info(imod, iparam, pname, punit, pdesc)
+    unit = pascal(punit)
   end function udsm_param_unit
 
   !> GetStateVarName: the name of a header variable.
   pure function udsm_statevar_name(imod, ivar) result(name)
     integer, intent(in) :: imod, ivar        !! model and state variable numbers
     character(len=255) :: name
-    if (imod == HM_MODEL_MICRODIR) then
-      name = pascal(md_state_name(ivar, 1))
-    else
-      name = pascal(state_name(ivar, 1))
-    end if
+    character(len=STATE_NAME_LEN) :: sname
+    character(len=STATE_UNIT_LEN) :: sunit
+    character(len=STATE_DESC_LEN) :: sdesc
+    call material_state_info(imod, ivar, 1, 1, sname, sunit, sdesc)
+    name = pascal(sname)
   end function udsm_statevar_name
 
   !> GetStateVarUnit: the header variables are dimensionless (counts, ratios, strains).

@@ -19,8 +19,8 @@
 !>   (Eq. 5), omega *= exp(LAMBDA dv_n), sigma = sum w omega sym(g (x) n) (Eq. 2); no cone.
 module hm_reference
   use hm_kinds, only: wp, pi, deg
-  use hm_state, only: block_start, md_block_start, IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, &
-                      JB_GN, JB_GT1, JB_GT2, JB_OMEGA
+  use hmod_state, only: hmod_block_start, HB_COSA, HB_SINA, HB_T1, HB_L1, HB_L2
+  use mdir_state, only: mdir_block_start, MDB_GN, MDB_GT1, MDB_GT2, MDB_OMEGA
   use hm_sphere, only: sphere_rule
   implicit none
   private
@@ -72,11 +72,11 @@ contains
     d0 = 2.0_wp*props(6)
     h = 2.0_wp*props(6)
     n = nint(props(7))
-    ic = block_start(IB_COSA, n) - 1
-    is = block_start(IB_SINA, n) - 1
-    it = block_start(IB_T1, n) - 1
-    i1 = block_start(IB_L1, n) - 1
-    i2 = block_start(IB_L2, n) - 1
+    ic = hmod_block_start(HB_COSA, n) - 1
+    is = hmod_block_start(HB_SINA, n) - 1
+    it = hmod_block_start(HB_T1, n) - 1
+    i1 = hmod_block_start(HB_L1, n) - 1
+    i2 = hmod_block_start(HB_L2, n) - 1
     w = 1.0_wp/real(n, wp)
     ssum = 0.0_wp
     vsum = 0.0_wp
@@ -172,10 +172,10 @@ contains
     call sphere_rule(nd, n, t1, t2, w)
     e = reshape([deps(1), 0.5_wp*deps(4), 0.5_wp*deps(5), 0.5_wp*deps(4), deps(2), &
                  0.5_wp*deps(6), 0.5_wp*deps(5), 0.5_wp*deps(6), deps(3)], [3, 3])
-    ign = md_block_start(JB_GN, nd) - 1
-    it1 = md_block_start(JB_GT1, nd) - 1
-    it2 = md_block_start(JB_GT2, nd) - 1
-    iom = md_block_start(JB_OMEGA, nd) - 1
+    ign = mdir_block_start(MDB_GN, nd) - 1
+    it1 = mdir_block_start(MDB_GT1, nd) - 1
+    it2 = mdir_block_start(MDB_GT2, nd) - 1
+    iom = mdir_block_start(MDB_OMEGA, nd) - 1
     sig = 0.0_wp
     do k = 1, nd
       nv = n(:, k)

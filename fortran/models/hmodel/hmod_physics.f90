@@ -5,11 +5,13 @@ module hmod_physics
   use hm_kinds, only: wp, pi, finite
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
-  use hm_props, only: hm_params, HM_MODEL_HMICRO
-  use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, IS_VOID, IS_FRAC_SLIDE, IS_FRAC_OPEN, IS_NSUB, &
-                      IB_COSA, IB_SINA, IB_T1, IB_L1, IB_L2, IB_W, block_start
+  use hmod_props, only: hmod_params, HMOD_ID
+  use hm_checks, only: S_INIT, S_MODEL, S_NDIR
+  use hmod_state, only: HS_VOID, HS_FRAC_SLIDE, HS_FRAC_OPEN, HS_NSUB, &
+                      HB_COSA, HB_SINA, HB_T1, HB_L1, HB_L2, HB_W, hmod_block_start
   use hm_circle, only: circle_directions
   use hm_substep, only: substep_count
+  use hm_tensor, only: strain_emax_2d
   use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
                         REGIME_OPEN, REGIME_STICK, hex_regime
   implicit none
@@ -18,7 +20,6 @@ module hmod_physics
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
 
   public :: hmodel_init, hmodel_update, hmodel_fabric, hmodel_substeps, isotropic_ratio
-  public :: strain_emax_2d
 
   !> Running sums of the Love average and of its tangent over the directions.
   type :: love_sums
@@ -29,7 +30,7 @@ module hmod_physics
 contains
 
   pure function hex_constants(par) result(hp)
-    type(hm_params), intent(in) :: par
+    type(hmod_params), intent(in) :: par
     type(hex_params) :: hp
     hp%kn = par%kn
     hp%kt = par%kt
@@ -41,17 +42,11 @@ contains
   !> Number of sub-increments for a strain increment: its largest principal magnitude
   !> over DE_SUB, rounded up (hm_substep; rotation invariant, at least 1).
   pure integer function hmodel_substeps(par, deps)
-    type(hm_params), intent(in) :: par  !! parameters
+    type(hmod_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: deps(3)     !! strain increment (11, 22, gamma12)
     hmodel_substeps = substep_count(strain_emax_2d(deps), par%de_sub)
   end function hmodel_substeps
 
-  !> Largest principal magnitude of an in-plane strain increment (11, 22, gamma12).
-  pure real(wp) function strain_emax_2d(deps)
-    real(wp), intent(in) :: deps(3)  !! strain increment (11, 22, gamma12) (-)
-    strain_emax_2d = abs(0.5_wp*(deps(1) + deps(2))) + sqrt((0.5_wp*(deps(1) - deps(2)))**2 &
-                     + (0.5_wp*deps(3))**2)
-  end function strain_emax_2d
 
   !> T1/N1 of a hexagon with d1 = d2 under isotropic stress (closed form,
   !> docs/hmodel.md#initial-state):
@@ -71,7 +66,7 @@ contains
   !> sig0 to round-off. An isotropic sig0 gives every hexagon s1 = s2 = p, hence sigma = p I
   !> exactly for any direction set.
   pure subroutine hmodel_init(par, sig0, statev, sig, status, info)
-    type(hm_params), intent(in) :: par     !! parameters
+    type(hmod_params), intent(in) :: par     !! parameters
     real(wp), intent(in) :: sig0(3)        !! target stress (11, 22, 12), compression > 0
     real(wp), intent(inout) :: statev(:)   !! state, written on success only
     real(wp), intent(out) :: sig(3)        !! stress of the initial state
@@ -135,37 +130,37 @@ contains
       sstar = sstar + [perr + 2.0_wp*(err(1) - perr), perr + 2.0_wp*(err(2) - perr), 2.0_wp*err(3)]
     end do
 
-    statev(IS_INIT) = 1.0_wp
-    statev(IS_MODEL) = real(HM_MODEL_HMICRO, wp)
-    statev(IS_NDIR) = real(n, wp)
-    statev(IS_VOID) = asum/(2.0_wp*pi*par%rg**2) - 1.0_wp
-    statev(IS_FRAC_SLIDE) = 0.0_wp
-    statev(IS_FRAC_OPEN) = 0.0_wp
-    statev(IS_NSUB) = 0.0_wp
+    statev(S_INIT) = 1.0_wp
+    statev(S_MODEL) = real(HMOD_ID, wp)
+    statev(S_NDIR) = real(n, wp)
+    statev(HS_VOID) = asum/(2.0_wp*pi*par%rg**2) - 1.0_wp
+    statev(HS_FRAC_SLIDE) = 0.0_wp
+    statev(HS_FRAC_OPEN) = 0.0_wp
+    statev(HS_NSUB) = 0.0_wp
     ! blocks of n*ncoh hexagons; cohort 1 (the first n of each block) is the initial population
     nh = n*par%ncoh
-    ic = block_start(IB_COSA, nh) - 1
+    ic = hmod_block_start(HB_COSA, nh) - 1
     statev(ic + 1:ic + n) = c0
-    ic = block_start(IB_SINA, nh) - 1
+    ic = hmod_block_start(HB_SINA, nh) - 1
     statev(ic + 1:ic + n) = s0
-    ic = block_start(IB_T1, nh) - 1
+    ic = hmod_block_start(HB_T1, nh) - 1
     statev(ic + 1:ic + n) = tk
-    ic = block_start(IB_L1, nh) - 1
+    ic = hmod_block_start(HB_L1, nh) - 1
     statev(ic + 1:ic + n) = l1k
-    ic = block_start(IB_L2, nh) - 1
+    ic = hmod_block_start(HB_L2, nh) - 1
     statev(ic + 1:ic + n) = l2k
     if (par%ncoh > 1) then
       ! the other cohorts are empty (weight 0) and hold a sound hexagon: the virgin one
       ! (alpha_0, both contacts just touching), so that the STATEV invariants hold
       call birth_hexagon(par, c0, s0, l1, l2)
       do j = 2, par%ncoh
-        statev(block_start(IB_COSA, nh) + (j - 1)*n:block_start(IB_COSA, nh) + j*n - 1) = c0
-        statev(block_start(IB_SINA, nh) + (j - 1)*n:block_start(IB_SINA, nh) + j*n - 1) = s0
-        statev(block_start(IB_T1, nh) + (j - 1)*n:block_start(IB_T1, nh) + j*n - 1) = 0.0_wp
-        statev(block_start(IB_L1, nh) + (j - 1)*n:block_start(IB_L1, nh) + j*n - 1) = l1
-        statev(block_start(IB_L2, nh) + (j - 1)*n:block_start(IB_L2, nh) + j*n - 1) = l2
+        statev(hmod_block_start(HB_COSA, nh) + (j - 1)*n:hmod_block_start(HB_COSA, nh) + j*n - 1) = c0
+        statev(hmod_block_start(HB_SINA, nh) + (j - 1)*n:hmod_block_start(HB_SINA, nh) + j*n - 1) = s0
+        statev(hmod_block_start(HB_T1, nh) + (j - 1)*n:hmod_block_start(HB_T1, nh) + j*n - 1) = 0.0_wp
+        statev(hmod_block_start(HB_L1, nh) + (j - 1)*n:hmod_block_start(HB_L1, nh) + j*n - 1) = l1
+        statev(hmod_block_start(HB_L2, nh) + (j - 1)*n:hmod_block_start(HB_L2, nh) + j*n - 1) = l2
       end do
-      ic = block_start(IB_W, nh) - 1
+      ic = hmod_block_start(HB_W, nh) - 1
       statev(ic + 1:ic + n) = 1.0_wp
       statev(ic + n + 1:ic + nh) = 0.0_wp
     end if
@@ -184,7 +179,7 @@ contains
   !> On failure (a hexagon solve that fails, or a non-finite result) statev is left untouched:
   !> the new state is written only at the very end.
   pure subroutine hmodel_update(par, deps, statev, sig, ddsdde, status, info)
-    type(hm_params), intent(in) :: par       !! parameters
+    type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hm_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
@@ -226,11 +221,11 @@ contains
     m = hmodel_substeps(par, deps)
     rm = 1.0_wp/real(m, wp)
     tr = deps(1) + deps(2)
-    ic = block_start(IB_COSA, n) - 1
-    is = block_start(IB_SINA, n) - 1
-    it = block_start(IB_T1, n) - 1
-    il1 = block_start(IB_L1, n) - 1
-    il2 = block_start(IB_L2, n) - 1
+    ic = hmod_block_start(HB_COSA, n) - 1
+    is = hmod_block_start(HB_SINA, n) - 1
+    it = hmod_block_start(HB_T1, n) - 1
+    il1 = hmod_block_start(HB_L1, n) - 1
+    il2 = hmod_block_start(HB_L2, n) - 1
     nslide = 0
     nopen = 0
     ! running sums of the Love average and its tangent (love_chunk), in direction order
@@ -387,10 +382,10 @@ contains
     statev(it + 1:it + n) = tn
     statev(il1 + 1:il1 + n) = l1n
     statev(il2 + 1:il2 + n) = l2n
-    statev(IS_VOID) = asum/(2.0_wp*pi*par%rg**2) - 1.0_wp
-    statev(IS_FRAC_SLIDE) = real(nslide, wp)/real(n, wp)
-    statev(IS_FRAC_OPEN) = real(nopen, wp)/real(n, wp)
-    statev(IS_NSUB) = real(m, wp)
+    statev(HS_VOID) = asum/(2.0_wp*pi*par%rg**2) - 1.0_wp
+    statev(HS_FRAC_SLIDE) = real(nslide, wp)/real(n, wp)
+    statev(HS_FRAC_OPEN) = real(nopen, wp)/real(n, wp)
+    statev(HS_NSUB) = real(m, wp)
     status = HM_OK
 
   end subroutine hmodel_update
@@ -399,7 +394,7 @@ contains
   !> (d1 = d2 = 2 rg, no force, T1 = 0): l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha)
   !> (Eqs 15-16).
   pure subroutine birth_hexagon(par, c, s, l1, l2)
-    type(hm_params), intent(in) :: par  !! parameters
+    type(hmod_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: c, s        !! cos, sin of the birth angle (-)
     real(wp), intent(out) :: l1, l2     !! its length and width (length)
     l1 = par%d0*(1.0_wp + 2.0_wp*c)
@@ -424,7 +419,7 @@ contains
   !> unmerged population [choice: the merge moves the Love sum by O(increment), see
   !> docs/critical_state.md#cohorts]).
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
-    type(hm_params), intent(in) :: par       !! parameters
+    type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hm_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
@@ -464,12 +459,12 @@ contains
     m = hmodel_substeps(par, deps)
     rm = 1.0_wp/real(m, wp)
     tr = deps(1) + deps(2)
-    ic = block_start(IB_COSA, nh) - 1
-    is = block_start(IB_SINA, nh) - 1
-    it = block_start(IB_T1, nh) - 1
-    il1 = block_start(IB_L1, nh) - 1
-    il2 = block_start(IB_L2, nh) - 1
-    iw = block_start(IB_W, nh) - 1
+    ic = hmod_block_start(HB_COSA, nh) - 1
+    is = hmod_block_start(HB_SINA, nh) - 1
+    it = hmod_block_start(HB_T1, nh) - 1
+    il1 = hmod_block_start(HB_L1, nh) - 1
+    il2 = hmod_block_start(HB_L2, nh) - 1
+    iw = hmod_block_start(HB_W, nh) - 1
     zs = 0.0_wp
     zt = 0.0_wp
     wsum = 0.0_wp
@@ -786,10 +781,10 @@ contains
     statev(il2 + 1:il2 + nh) = l2n
     statev(iw + 1:iw + nh) = wn
     ! void ratio: the number-weighted mean hexagon area (Eq. 24 generalised)
-    statev(IS_VOID) = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
-    statev(IS_FRAC_SLIDE) = min(1.0_wp, fs/wsum)
-    statev(IS_FRAC_OPEN) = min(1.0_wp, fo/wsum)
-    statev(IS_NSUB) = real(m, wp)
+    statev(HS_VOID) = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
+    statev(HS_FRAC_SLIDE) = min(1.0_wp, fs/wsum)
+    statev(HS_FRAC_OPEN) = min(1.0_wp, fo/wsum)
+    statev(HS_NSUB) = real(m, wp)
     status = HM_OK
   end subroutine hmodel_update_renew
 
@@ -799,7 +794,7 @@ contains
   !> [choice: the open hexagons are a mechanism whose area follows the rule for open hexagons,
   !> not the packing; the load-bearing skeleton is the packing new contacts form in]
   pure real(wp) function closed_void_ratio(par, statev, w) result(e)
-    type(hm_params), intent(in) :: par  !! parameters
+    type(hmod_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: statev(:)   !! state at the start of the increment
     real(wp), intent(in) :: w(:)        !! direction weights (-)
     real(wp) :: c, s, l1, l2, d1, d2, x, asum, wsum
@@ -810,14 +805,14 @@ contains
     do coh = 1, par%ncoh
       do k = 1, par%ndir
         h = (coh - 1)*par%ndir + k
-        c = statev(block_start(IB_COSA, nh) + h - 1)
-        s = statev(block_start(IB_SINA, nh) + h - 1)
-        l1 = statev(block_start(IB_L1, nh) + h - 1)
-        l2 = statev(block_start(IB_L2, nh) + h - 1)
+        c = statev(hmod_block_start(HB_COSA, nh) + h - 1)
+        s = statev(hmod_block_start(HB_SINA, nh) + h - 1)
+        l1 = statev(hmod_block_start(HB_L1, nh) + h - 1)
+        l2 = statev(hmod_block_start(HB_L2, nh) + h - 1)
         d1 = 0.5_wp*l2/s
         d2 = l1 - 2.0_wp*d1*c
         if (.not. (d1 < par%d0 .or. d2 < par%d0)) cycle
-        x = w(k)*statev(block_start(IB_W, nh) + h - 1)
+        x = w(k)*statev(hmod_block_start(HB_W, nh) + h - 1)
         asum = asum + x*0.5_wp*l2*(l1 + d2)
         wsum = wsum + x
       end do
@@ -825,7 +820,7 @@ contains
     if (wsum > 0.0_wp) then
       e = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
     else
-      e = statev(IS_VOID)
+      e = statev(HS_VOID)
     end if
   end function closed_void_ratio
 
@@ -837,7 +832,7 @@ contains
   !> solved on (0, 60] deg where the left side increases; a looser e than the just-touching
   !> hexagon at 60 deg allows (e > 0.654) gives 60 deg, a denser one than at 20 deg gives 20 deg.
   pure subroutine birth_angle(par, e, cb, sb)
-    type(hm_params), intent(in) :: par         !! parameters
+    type(hmod_params), intent(in) :: par         !! parameters
     real(wp), intent(in) :: e                  !! void ratio at the start of the increment (-)
     real(wp), intent(out) :: cb, sb            !! cos, sin of the birth angle
     real(wp) :: lo, hi, a, y
@@ -883,7 +878,7 @@ contains
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
   pure subroutine merge_birth(par, k, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
-    type(hm_params), intent(in) :: par     !! parameters
+    type(hmod_params), intent(in) :: par     !! parameters
     integer, intent(in) :: k               !! direction
     real(wp), intent(in) :: wb             !! weight of the births (-)
     real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
@@ -1047,7 +1042,7 @@ contains
   !> Per-direction fabric of a state: angle of n, opening angle, forces, branch lengths,
   !> contact regime and hexagon void ratio (Eq. 24 generalised to d1, d2 /= 2 rg).
   pure subroutine hmodel_fabric(par, statev, theta, alpha, n1, t1, n2, d1, d2, regime, e)
-    type(hm_params), intent(in) :: par    !! parameters
+    type(hmod_params), intent(in) :: par    !! parameters
     real(wp), intent(in) :: statev(:)     !! state
     real(wp), intent(out) :: theta(:)     !! direction angle of n (rad)
     real(wp), intent(out) :: alpha(:)     !! opening angle (rad)
@@ -1060,11 +1055,11 @@ contains
     n = par%ndir
     do k = 1, n
       theta(k) = pi*real(k - 1, wp)/real(n, wp)
-      c = statev(block_start(IB_COSA, n*par%ncoh) + k - 1)
-      s = statev(block_start(IB_SINA, n*par%ncoh) + k - 1)
-      t1(k) = statev(block_start(IB_T1, n*par%ncoh) + k - 1)
-      l1 = statev(block_start(IB_L1, n*par%ncoh) + k - 1)
-      l2 = statev(block_start(IB_L2, n*par%ncoh) + k - 1)
+      c = statev(hmod_block_start(HB_COSA, n*par%ncoh) + k - 1)
+      s = statev(hmod_block_start(HB_SINA, n*par%ncoh) + k - 1)
+      t1(k) = statev(hmod_block_start(HB_T1, n*par%ncoh) + k - 1)
+      l1 = statev(hmod_block_start(HB_L1, n*par%ncoh) + k - 1)
+      l2 = statev(hmod_block_start(HB_L2, n*par%ncoh) + k - 1)
       alpha(k) = atan2(s, c)
       d1(k) = 0.5_wp*l2/s
       d2(k) = l1 - 2.0_wp*d1(k)*c

@@ -34,12 +34,14 @@ module mdir_physics
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_INADMISSIBLE_INITIAL, HM_ERR_INITIAL_STRESS, &
                        HM_ERR_NO_CONVERGENCE
-  use hm_props, only: md_params, HM_MODEL_MICRODIR
-  use hm_state, only: IS_INIT, IS_MODEL, IS_NDIR, JS_NCONT, JS_FRAC_SLIDE, JS_FRAC_OPEN, JS_NSUB, &
-                      JS_FRAC_CONE, JS_EPS, JS_AXIS, JS_HAS_CONE, JB_GN, JB_GT1, JB_GT2, JB_OMEGA, &
-                      md_block_start
+  use mdir_props, only: mdir_params, MDIR_ID
+  use hm_checks, only: S_INIT, S_MODEL, S_NDIR
+  use mdir_state, only: MDS_NCONT, MDS_FRAC_SLIDE, MDS_FRAC_OPEN, MDS_NSUB, &
+                      MDS_FRAC_CONE, MDS_EPS, MDS_AXIS, MDS_HAS_CONE, MDB_GN, MDB_GT1, MDB_GT2, MDB_OMEGA, &
+                      mdir_block_start
   use hm_sphere, only: sphere_rule
   use hm_substep, only: substep_count
+  use hm_tensor, only: sym_eigen, strain_tensor, strain_emax, voigt_rows
   use mdir_contact, only: contact_params, contact_step, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
   implicit none
   private
@@ -48,98 +50,24 @@ module mdir_physics
   real(wp), parameter :: CONE_ATOL = 1.0e-12_wp !! absolute gap below which there is no cone axis
 
   public :: microdir_init, microdir_update, microdir_substeps, microdir_fabric
-  public :: strain_emax, cone_axis, sym_eigen
+  public :: cone_axis
 
 contains
 
   pure function contact_constants(par) result(cp)
-    type(md_params), intent(in) :: par
+    type(mdir_params), intent(in) :: par
     type(contact_params) :: cp
     cp%en = par%en
     cp%et = par%et
     cp%mu = par%mu
   end function contact_constants
 
-  !> Eigenvalues (descending) and eigenvectors (columns) of a symmetric 3x3 matrix, by cyclic
-  !> Jacobi rotations (converges to round-off in a few sweeps).
-  pure subroutine sym_eigen(a, lam, v)
-    real(wp), intent(in) :: a(3, 3)      !! symmetric matrix
-    real(wp), intent(out) :: lam(3)      !! eigenvalues, largest first
-    real(wp), intent(out) :: v(3, 3)     !! eigenvectors (columns)
-    real(wp) :: b(3, 3), off, th, t, c, s, tau, app, aqq, apq, tmp(3)
-    integer :: sweep, p, q, r, i, j
-    b = a
-    v = 0.0_wp
-    do i = 1, 3
-      v(i, i) = 1.0_wp
-    end do
-    do sweep = 1, 50
-      off = b(1, 2)**2 + b(1, 3)**2 + b(2, 3)**2
-      if (off <= (epsilon(1.0_wp)*1.0e-3_wp)**2*(b(1, 1)**2 + b(2, 2)**2 + b(3, 3)**2) &
-          .or. off == 0.0_wp) exit
-      do p = 1, 2
-        do q = p + 1, 3
-          apq = b(p, q)
-          if (apq == 0.0_wp) cycle
-          app = b(p, p)
-          aqq = b(q, q)
-          th = (aqq - app)/(2.0_wp*apq)
-          t = sign(1.0_wp, th)/(abs(th) + sqrt(th*th + 1.0_wp))
-          c = 1.0_wp/sqrt(t*t + 1.0_wp)
-          s = t*c
-          tau = s/(1.0_wp + c)
-          b(p, p) = app - t*apq
-          b(q, q) = aqq + t*apq
-          b(p, q) = 0.0_wp
-          b(q, p) = 0.0_wp
-          r = 6 - p - q
-          tmp(1) = b(r, p)
-          tmp(2) = b(r, q)
-          b(r, p) = tmp(1) - s*(tmp(2) + tau*tmp(1))
-          b(r, q) = tmp(2) + s*(tmp(1) - tau*tmp(2))
-          b(p, r) = b(r, p)
-          b(q, r) = b(r, q)
-          do j = 1, 3
-            tmp(1) = v(j, p)
-            tmp(2) = v(j, q)
-            v(j, p) = tmp(1) - s*(tmp(2) + tau*tmp(1))
-            v(j, q) = tmp(2) + s*(tmp(1) - tau*tmp(2))
-          end do
-        end do
-      end do
-    end do
-    lam = [b(1, 1), b(2, 2), b(3, 3)]
-    ! sort descending
-    do i = 1, 2
-      j = i - 1 + maxloc(lam(i:3), 1)
-      if (j /= i) then
-        t = lam(i); lam(i) = lam(j); lam(j) = t
-        tmp = v(:, i); v(:, i) = v(:, j); v(:, j) = tmp
-      end if
-    end do
-  end subroutine sym_eigen
 
-  !> Symmetric tensor of a Voigt strain (engineering shear halved).
-  pure function strain_tensor(e) result(a)
-    real(wp), intent(in) :: e(6)   !! Voigt strain (11, 22, 33, 12, 13, 23), engineering shear
-    real(wp) :: a(3, 3)
-    a(1, 1) = e(1); a(2, 2) = e(2); a(3, 3) = e(3)
-    a(1, 2) = 0.5_wp*e(4); a(2, 1) = a(1, 2)
-    a(1, 3) = 0.5_wp*e(5); a(3, 1) = a(1, 3)
-    a(2, 3) = 0.5_wp*e(6); a(3, 2) = a(2, 3)
-  end function strain_tensor
 
-  !> Largest principal magnitude of a Voigt strain increment (rotation invariant).
-  pure real(wp) function strain_emax(e)
-    real(wp), intent(in) :: e(6)   !! Voigt strain, engineering shear
-    real(wp) :: lam(3), v(3, 3)
-    call sym_eigen(strain_tensor(e), lam, v)
-    strain_emax = max(abs(lam(1)), abs(lam(3)))
-  end function strain_emax
 
   !> Number of sub-increments: largest principal magnitude over DE_SUB, rounded up (>= 1).
   pure integer function microdir_substeps(par, deps)
-    type(md_params), intent(in) :: par  !! parameters
+    type(mdir_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: deps(6)     !! strain increment
     microdir_substeps = substep_count(strain_emax(deps), par%de_sub)
   end function microdir_substeps
@@ -157,32 +85,6 @@ contains
     if (has) axis = v(:, 1)
   end subroutine cone_axis
 
-  !> Voigt rows of one direction: pn = n (x) n, pt_a = sym(t_a (x) n), so that
-  !> (n.deps.n, t_a.deps.n) = (pn, pt_a) . deps with engineering shear, and the stress of a
-  !> force g = gn n + gt1 t1 + gt2 t2 is sym(g (x) n) = gn pn + gt1 pt1 + gt2 pt2 (tensor shear).
-  pure subroutine voigt_rows(n, t1, t2, q)
-    real(wp), intent(in) :: n(3), t1(3), t2(3)  !! direction and tangent basis
-    real(wp), intent(out) :: q(6, 3)            !! columns pn, pt1, pt2
-    ! element by element (array constructors here cost a temporary per call)
-    q(1, 1) = n(1)*n(1)
-    q(2, 1) = n(2)*n(2)
-    q(3, 1) = n(3)*n(3)
-    q(4, 1) = n(1)*n(2)
-    q(5, 1) = n(1)*n(3)
-    q(6, 1) = n(2)*n(3)
-    q(1, 2) = t1(1)*n(1)
-    q(2, 2) = t1(2)*n(2)
-    q(3, 2) = t1(3)*n(3)
-    q(4, 2) = 0.5_wp*(t1(1)*n(2) + t1(2)*n(1))
-    q(5, 2) = 0.5_wp*(t1(1)*n(3) + t1(3)*n(1))
-    q(6, 2) = 0.5_wp*(t1(2)*n(3) + t1(3)*n(2))
-    q(1, 3) = t2(1)*n(1)
-    q(2, 3) = t2(2)*n(2)
-    q(3, 3) = t2(3)*n(3)
-    q(4, 3) = 0.5_wp*(t2(1)*n(2) + t2(2)*n(1))
-    q(5, 3) = 0.5_wp*(t2(1)*n(3) + t2(3)*n(1))
-    q(6, 3) = 0.5_wp*(t2(2)*n(3) + t2(3)*n(2))
-  end subroutine voigt_rows
 
   !> Regime of a stored contact state (for directions not updated in a call).
   pure integer function stored_regime(mu, z)
@@ -203,7 +105,7 @@ contains
   !> gn = 3 p in every direction and sigma = p I to round-off. omegar = 1, no cone, EPS = 0.
   !> Not admissible (HM_ERR_INADMISSIBLE_INITIAL) when some gn would be negative (tension).
   pure subroutine microdir_init(par, sig0, statev, sig, status, info)
-    type(md_params), intent(in) :: par     !! parameters
+    type(mdir_params), intent(in) :: par     !! parameters
     real(wp), intent(in) :: sig0(6)        !! target stress, compression positive
     real(wp), intent(inout) :: statev(:)   !! state, written on success only
     real(wp), intent(out) :: sig(6)        !! stress of the initial state (Love average)
@@ -239,24 +141,24 @@ contains
       sig = sig + (w(k)*gn(k))*q(:, 1)
     end do
 
-    statev(IS_INIT) = 1.0_wp
-    statev(IS_MODEL) = real(HM_MODEL_MICRODIR, wp)
-    statev(IS_NDIR) = real(nd, wp)
-    statev(JS_NCONT) = 1.0_wp
-    statev(JS_FRAC_SLIDE) = 0.0_wp
-    statev(JS_FRAC_OPEN) = 0.0_wp
-    statev(JS_NSUB) = 0.0_wp
-    statev(JS_FRAC_CONE) = 0.0_wp
-    statev(JS_EPS:JS_EPS + 5) = 0.0_wp
-    statev(JS_AXIS:JS_AXIS + 2) = 0.0_wp
-    statev(JS_HAS_CONE) = 0.0_wp
-    ig = md_block_start(JB_GN, nd) - 1
+    statev(S_INIT) = 1.0_wp
+    statev(S_MODEL) = real(MDIR_ID, wp)
+    statev(S_NDIR) = real(nd, wp)
+    statev(MDS_NCONT) = 1.0_wp
+    statev(MDS_FRAC_SLIDE) = 0.0_wp
+    statev(MDS_FRAC_OPEN) = 0.0_wp
+    statev(MDS_NSUB) = 0.0_wp
+    statev(MDS_FRAC_CONE) = 0.0_wp
+    statev(MDS_EPS:MDS_EPS + 5) = 0.0_wp
+    statev(MDS_AXIS:MDS_AXIS + 2) = 0.0_wp
+    statev(MDS_HAS_CONE) = 0.0_wp
+    ig = mdir_block_start(MDB_GN, nd) - 1
     statev(ig + 1:ig + nd) = gn
-    ig = md_block_start(JB_GT1, nd) - 1
+    ig = mdir_block_start(MDB_GT1, nd) - 1
     statev(ig + 1:ig + nd) = 0.0_wp
-    ig = md_block_start(JB_GT2, nd) - 1
+    ig = mdir_block_start(MDB_GT2, nd) - 1
     statev(ig + 1:ig + nd) = 0.0_wp
-    ig = md_block_start(JB_OMEGA, nd) - 1
+    ig = mdir_block_start(MDB_OMEGA, nd) - 1
     statev(ig + 1:ig + nd) = 1.0_wp
     status = HM_OK
   end subroutine microdir_init
@@ -312,7 +214,7 @@ contains
   !> da = sum_j v_j (v_j.dE.a)/(l_1 - l_j)), so DDSDDE is the exact derivative of the update
   !> performed, away from regime switches. Stress: Eq. 2 as sum_k w_k omegar_k sym(g_k (x) n_k).
   pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info)
-    type(md_params), intent(in) :: par       !! parameters
+    type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
     real(wp), intent(out) :: sig(6)          !! new stress, compression positive
@@ -355,10 +257,10 @@ contains
     call sphere_rule(nd, n, t1, t2, w)
     m = microdir_substeps(par, deps)
     rm = 1.0_wp/real(m, wp)
-    ign = md_block_start(JB_GN, nd) - 1
-    it1 = md_block_start(JB_GT1, nd) - 1
-    it2 = md_block_start(JB_GT2, nd) - 1
-    iom = md_block_start(JB_OMEGA, nd) - 1
+    ign = mdir_block_start(MDB_GN, nd) - 1
+    it1 = mdir_block_start(MDB_GT1, nd) - 1
+    it2 = mdir_block_start(MDB_GT2, nd) - 1
+    iom = mdir_block_start(MDB_OMEGA, nd) - 1
     if (par%theta_e > 0.0_wp) call cone_limits(par%theta_e, w, clo, chi)
 
     do k = 1, nd
@@ -375,8 +277,8 @@ contains
     jomx = 0.0_wp
     hasx = .false.
     fr = 0.0_wp
-    axis = statev(JS_AXIS:JS_AXIS + 2)
-    has = statev(JS_HAS_CONE) == 1.0_wp
+    axis = statev(MDS_AXIS:MDS_AXIS + 2)
+    has = statev(MDS_HAS_CONE) == 1.0_wp
     if (par%theta_e <= 0.0_wp) has = .false.
 
     av = 0.0_wp      ! set with the cone axis; zero keeps the compiler's flow analysis quiet
@@ -384,7 +286,7 @@ contains
     do j = 1, m
       fr = 0.0_wp
       if (par%theta_e > 0.0_wp) then
-        eps = statev(JS_EPS:JS_EPS + 5) + real(j, wp)*rm*deps
+        eps = statev(MDS_EPS:MDS_EPS + 5) + real(j, wp)*rm*deps
         call sym_eigen(strain_tensor(eps), lam, v)
         has = lam(1) - lam(2) > CONE_RTOL*maxval(abs(lam)) + CONE_ATOL
         if (has) then
@@ -502,14 +404,14 @@ contains
     end do
 
     ddsdde = dl
-    statev(JS_NCONT) = ncont
-    statev(JS_FRAC_SLIDE) = nslide
-    statev(JS_FRAC_OPEN) = nopen
-    statev(JS_NSUB) = real(m, wp)
-    statev(JS_FRAC_CONE) = ncone
-    statev(JS_EPS:JS_EPS + 5) = statev(JS_EPS:JS_EPS + 5) + deps
-    statev(JS_AXIS:JS_AXIS + 2) = axis
-    statev(JS_HAS_CONE) = merge(1.0_wp, 0.0_wp, has)
+    statev(MDS_NCONT) = ncont
+    statev(MDS_FRAC_SLIDE) = nslide
+    statev(MDS_FRAC_OPEN) = nopen
+    statev(MDS_NSUB) = real(m, wp)
+    statev(MDS_FRAC_CONE) = ncone
+    statev(MDS_EPS:MDS_EPS + 5) = statev(MDS_EPS:MDS_EPS + 5) + deps
+    statev(MDS_AXIS:MDS_AXIS + 2) = axis
+    statev(MDS_HAS_CONE) = merge(1.0_wp, 0.0_wp, has)
     status = HM_OK
   end subroutine microdir_update
 
@@ -517,7 +419,7 @@ contains
   !> (stress units), signed normal force (negative: gap), relative density, regime, and the
   !> fraction of each direction's cell inside the cone of the stored axis.
   pure subroutine microdir_fabric(par, statev, n, w, g, gn, omega, regime, incone)
-    type(md_params), intent(in) :: par       !! parameters
+    type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: statev(:)        !! state
     real(wp), intent(out) :: n(:, :)         !! directions (3, ndir)
     real(wp), intent(out) :: w(:)            !! weights (ndir)
@@ -534,12 +436,12 @@ contains
     if (par%theta_e > 0.0_wp) call cone_limits(par%theta_e, ww, clo, chi)
     n(:, 1:nd) = nn
     w(1:nd) = ww
-    axis = statev(JS_AXIS:JS_AXIS + 2)
+    axis = statev(MDS_AXIS:MDS_AXIS + 2)
     do k = 1, nd
-      z = [statev(md_block_start(JB_GN, nd) + k - 1), statev(md_block_start(JB_GT1, nd) + k - 1), &
-           statev(md_block_start(JB_GT2, nd) + k - 1)]
+      z = [statev(mdir_block_start(MDB_GN, nd) + k - 1), statev(mdir_block_start(MDB_GT1, nd) + k - 1), &
+           statev(mdir_block_start(MDB_GT2, nd) + k - 1)]
       gn(k) = z(1)
-      omega(k) = statev(md_block_start(JB_OMEGA, nd) + k - 1)
+      omega(k) = statev(mdir_block_start(MDB_OMEGA, nd) + k - 1)
       regime(k) = stored_regime(par%mu, z)
       if (z(1) > 0.0_wp) then
         g(:, k) = z(1)*nn(:, k) + z(2)*t1(:, k) + z(3)*t2(:, k)
@@ -547,7 +449,7 @@ contains
         g(:, k) = 0.0_wp
       end if
       incone(k) = 0.0_wp
-      if (statev(JS_HAS_CONE) == 1.0_wp .and. par%theta_e > 0.0_wp) &
+      if (statev(MDS_HAS_CONE) == 1.0_wp .and. par%theta_e > 0.0_wp) &
         call cone_fraction(abs(dot_product(nn(:, k), axis)), clo(k), chi(k), incone(k), dfdc)
     end do
   end subroutine microdir_fabric

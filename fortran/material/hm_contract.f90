@@ -1,0 +1,102 @@
+!> The contract every model exports (models/NAME/NAME_model.f90), and that the registry
+!> (hm_material) and the boundaries (abi/) rely on. A model is a type extending
+!> `material_model`; it holds no data (re-entrant: every procedure works on its arguments), so
+!> its procedures are `nopass`. Internal convention: compression positive, 3D Voigt
+!> (11, 22, 33, 12, 13, 23), engineering shear strains.
+!>
+!> Adding a model: a folder models/NAME with its PROPS and STATEV layouts, its physics and a
+!> NAME_model.f90 defining the type and these procedures; one line in hm_material's registry.
+module hm_contract
+  use hm_kinds, only: wp
+  use hm_checks, only: HM_MSG_LEN, TITLE_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, &
+                       STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN
+  implicit none
+  private
+
+  !> What a host needs to know of a model before calling it.
+  type, public :: model_info
+    integer :: id = -1                       !! model id (PROPS(1))
+    character(len=TITLE_LEN) :: title = ''   !! e.g. 'H-microdirectional (2D, plane strain)'
+    integer :: nprops_min = 0                !! PROPS entries it needs
+    integer :: nprops_max = 0                !! PROPS entries it reads (optional ones included)
+    integer :: nprops_host = 0               !! entries of a fixed parameter table (PLAXIS UDSM)
+    integer :: nheader = 0                   !! named STATEV entries before any per-direction block
+    integer :: dims = 3                      !! 2: plane strain (11, 22, 12), 3: 3D
+    !> STATEV entry that is > 0 when the last response was not elastic (a fraction of sliding
+    !> contacts: PLAXIS' IPL), 0 if the model has none
+    integer :: islide = 0
+  end type model_info
+
+  type, abstract, public :: material_model
+  contains
+    procedure(info_i), deferred, nopass :: info
+    procedure(prop_info_i), deferred, nopass :: prop_info
+    procedure(check_props_i), deferred, nopass :: check_props
+    procedure(state_info_i), deferred, nopass :: state_info
+    procedure(update_i), deferred, nopass :: update
+    procedure(message_i), deferred, nopass :: message
+  end type material_model
+
+  abstract interface
+    !> Id, title and sizes of the model.
+    pure function info_i() result(mi)
+      import :: model_info
+      type(model_info) :: mi
+    end function info_i
+
+    !> Name, unit and meaning of PROPS(i) ('' out of range).
+    pure subroutine prop_info_i(i, name, unit, desc)
+      import :: PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN
+      integer, intent(in) :: i                              !! PROPS index
+      character(len=PROP_NAME_LEN), intent(out) :: name     !! name
+      character(len=PROP_UNIT_LEN), intent(out) :: unit     !! unit
+      character(len=PROP_DESC_LEN), intent(out) :: desc     !! meaning and range
+    end subroutine prop_info_i
+
+    !> Validate PROPS; the STATEV layout they imply (NSTATV, directions, cohorts).
+    pure subroutine check_props_i(props, nstatv, ndir, ncoh, status, info)
+      import :: wp
+      real(wp), intent(in) :: props(:)   !! PROPS
+      integer, intent(out) :: nstatv     !! state variables needed (0 if invalid)
+      integer, intent(out) :: ndir       !! directions of the state (0: none)
+      integer, intent(out) :: ncoh       !! entries per direction and block (1 but for renewal)
+      integer, intent(out) :: status     !! HM_OK or a configuration error
+      real(wp), intent(out) :: info(4)   !! details for the message
+    end subroutine check_props_i
+
+    !> Name, unit and meaning of STATEV(i) of a state with ndir directions, ncoh cohorts.
+    pure subroutine state_info_i(i, ndir, ncoh, name, unit, desc)
+      import :: STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN
+      integer, intent(in) :: i, ndir, ncoh                   !! index, layout (check_props)
+      character(len=STATE_NAME_LEN), intent(out) :: name     !! name
+      character(len=STATE_UNIT_LEN), intent(out) :: unit     !! unit
+      character(len=STATE_DESC_LEN), intent(out) :: desc     !! meaning
+    end subroutine state_info_i
+
+    !> One update. On the first call (STATEV(INIT) = 0) the state is built from `sig` (if not
+    !> zero) or from the model's initial pressure, then the increment is applied. On failure
+    !> `sig` and `statev` are left as they came in and `ddsdde` is zero.
+    pure subroutine update_i(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
+      import :: wp
+      real(wp), intent(in) :: props(:)         !! PROPS
+      real(wp), intent(inout) :: statev(:)     !! STATEV
+      real(wp), intent(inout) :: sig(6)        !! stress, compression positive
+      real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+      real(wp), intent(out) :: ddsdde(6, 6)    !! consistent tangent d sig / d deps
+      integer, intent(out) :: nsub             !! sub-increments used
+      integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
+      real(wp), intent(out) :: info(4)         !! details for the message
+      real(wp), intent(out) :: sig_start(6)    !! stress at the start (the initial state first)
+    end subroutine update_i
+
+    !> A message a user can act on, for a status code of this model and its details.
+    function message_i(status, info, props) result(msg)
+      import :: wp, HM_MSG_LEN
+      integer, intent(in) :: status      !! HM_* code
+      real(wp), intent(in) :: info(4)    !! details returned with it
+      real(wp), intent(in) :: props(:)   !! PROPS of the call
+      character(len=HM_MSG_LEN) :: msg
+    end function message_i
+  end interface
+
+end module hm_contract

@@ -1,0 +1,360 @@
+!> The H-microdirectional model (MODEL = 1, paper section 3) behind the model contract
+!> (material/hm_contract): PROPS validation, the first call's initial state, the checks of a
+!> later call's state, the update (hmod_physics) and the model's messages.
+!> Internal convention: compression positive, 3D Voigt (11, 22, 33, 12, 13, 23), engineering
+!> shear; the model is 2D and uses the in-plane components (11, 22, 12).
+module hmod_model
+  use hm_kinds, only: wp, deg, finite
+  use hm_status
+  use hm_text, only: num
+  use hm_tensor, only: strain_emax_2d
+  use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
+                       STATE_UNIT_LEN, STATE_DESC_LEN, check_call, params_info, prop, &
+                       common_message, bad_parameter_message, state_message, state_entry, prop_entry
+  use hm_contract, only: material_model, model_info
+  use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
+                        hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG
+  use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE
+  use hmod_physics, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio
+  implicit none
+  private
+
+  !> Out-of-plane strain increments (33, 13, 23) are accepted by the 2D model up to this
+  !> fraction of the in-plane increment (round-off of hosts that expand plane strain to 3D).
+  real(wp), parameter, public :: OOP_TOL = 1.0e-8_wp
+  !> Largest dimensionless contact stiffness kn/(2 rg p) of the H-model at its initial mean
+  !> pressure p. Normal forces are kn times overlaps taken from branch lengths of order 2 rg, so
+  !> their relative round-off is about eps kn/(2 rg p) (2.2e-6 at this bound): beyond it the
+  !> overlaps cannot be represented in double precision and the stress would be wrong without
+  !> notice (at 1e17 it is 6 % off, at 1e20 every force is zero).
+  real(wp), parameter, public :: KAPPA_MAX = 1.0e10_wp
+
+  !> The invariants hmod_state_ok checks, for the message of a corrupt state.
+  character(len=*), parameter :: INVARIANTS = 'COSA^2 + SINA^2 = 1, SINA > 0, L1 > 0, L2 > 0, '// &
+       'branch lengths above 0.1 of 2 RG, |T1| <= tan(PHI_G) KN 2 RG, VOID_RATIO > -1, '// &
+       'fractions in [0, 1]'
+
+  !> The H-microdirectional model (hm_contract).
+  type, extends(material_model), public :: hmod_material
+  contains
+    procedure, nopass :: info => hmod_info
+    procedure, nopass :: prop_info => hmod_prop_info
+    procedure, nopass :: check_props => hmod_check_props
+    procedure, nopass :: state_info => hmod_state_info
+    procedure, nopass :: update => hmod_update
+    procedure, nopass :: message => hmod_message
+  end type hmod_material
+
+  public :: admissible_alpha0_range
+
+contains
+
+  !> Id, title and sizes (hm_contract).
+  pure function hmod_info() result(mi)
+    type(model_info) :: mi
+    mi%id = HMOD_ID
+    mi%title = 'H-microdirectional (2D, plane strain)'
+    mi%nprops_min = HMOD_NPROPS_MIN
+    mi%nprops_max = HMOD_NPROPS
+    ! [choice] hosts with a fixed parameter table (PLAXIS UDSM) get the paper model's 10 entries
+    ! without the optional renewal entries: existing projects keep their table; the renewal is
+    ! reached through the UMAT and C interfaces (docs/critical_state.md)
+    mi%nprops_host = HMOD_NPROPS_MIN
+    mi%nheader = HMOD_NHEADER
+    mi%dims = 2
+    mi%islide = HS_FRAC_SLIDE
+  end function hmod_info
+
+  !> PROPS of this model: their STATEV layout (hm_contract).
+  pure subroutine hmod_check_props(props, nstatv, ndir, ncoh, status, info)
+    real(wp), intent(in) :: props(:)   !! PROPS
+    integer, intent(out) :: nstatv     !! state variables needed (0 if invalid)
+    integer, intent(out) :: ndir       !! directions
+    integer, intent(out) :: ncoh       !! cohorts per direction
+    integer, intent(out) :: status     !! HM_OK or a configuration error
+    real(wp), intent(out) :: info(4)   !! details for the message
+    type(hmod_params) :: par
+    call checked_params(props, par, status, info)
+    nstatv = 0
+    ndir = 0
+    ncoh = 1
+    if (status /= HM_OK) return
+    ndir = par%ndir
+    ncoh = par%ncoh
+    nstatv = hmod_nstatv(par%ndir, par%ncoh)
+  end subroutine hmod_check_props
+
+  !> Name of PROPS(i).
+  pure function pname(i) result(name)
+    integer, intent(in) :: i   !! PROPS index
+    character(len=PROP_NAME_LEN) :: name
+    character(len=PROP_UNIT_LEN) :: unit
+    character(len=PROP_DESC_LEN) :: desc
+    call hmod_prop_info(i, name, unit, desc)
+  end function pname
+
+  !> Name of STATEV(i) of the state that PROPS imply (for messages).
+  pure function sname(i, props) result(name)
+    integer, intent(in) :: i           !! STATEV index
+    real(wp), intent(in) :: props(:)   !! PROPS of the call
+    character(len=STATE_NAME_LEN) :: name
+    character(len=STATE_UNIT_LEN) :: unit
+    character(len=STATE_DESC_LEN) :: desc
+    real(wp) :: info(4)
+    integer :: nstatv, ndir, ncoh, status
+    call hmod_check_props(props, nstatv, ndir, ncoh, status, info)
+    if (status /= HM_OK) ndir = nint(max(0.0_wp, min(1.0e6_wp, prop(props, HP_NDIR))))
+    call hmod_state_info(i, ndir, ncoh, name, unit, desc)
+  end function sname
+
+  !> PROPS validated, with the details of a refusal.
+  pure subroutine checked_params(props, par, status, info)
+    real(wp), intent(in) :: props(:)         !! PROPS
+    type(hmod_params), intent(out) :: par    !! validated parameters
+    integer, intent(out) :: status           !! HM_OK or a configuration error
+    real(wp), intent(out) :: info(4)         !! details for the message
+    integer :: bad
+    call hmod_params_from_props(props, par, status, bad)
+    info = params_info(props, status, bad, HMOD_NPROPS_MIN)
+  end subroutine checked_params
+
+  !> One update of the H-microdirectional model (MODEL = 1), 2D plane strain (hm_contract).
+  pure subroutine hmod_update(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
+    real(wp), intent(in) :: props(:)         !! PROPS (see hm_props)
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see hm_state)
+    real(wp), intent(inout) :: sig(6)        !! stress, compression positive
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(out) :: ddsdde(6, 6)    !! consistent tangent d sig / d deps
+    integer, intent(out) :: nsub             !! sub-increments used
+    integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
+    real(wp), intent(out) :: info(4)         !! details for the message
+    real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
+    type(hmod_params) :: par
+    real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), scale, emax, p, kappa
+    integer :: need, i, bad
+    logical :: first
+
+    sig_start = sig
+    ddsdde = 0.0_wp
+    nsub = 0
+    call checked_params(props, par, status, info)
+    if (status /= HM_OK) return
+
+    need = hmod_nstatv(par%ndir, par%ncoh)
+    d2 = deps([1, 2, 4])
+    emax = 0.0_wp
+    if (all(finite(deps))) then
+      scale = maxval(abs(d2))
+      if (size(statev) >= need .and. &
+          max(abs(deps(3)), abs(deps(5)), abs(deps(6))) > OOP_TOL*scale + 1.0e-300_wp) then
+        status = HM_ERR_OUT_OF_PLANE
+        info(1:3) = deps([3, 5, 6])
+        return
+      end if
+      emax = strain_emax_2d(d2)
+    end if
+    call check_call(statev, need, HMOD_ID, par%ndir, deps, emax, par%de_max, first, &
+                    status, info)
+    if (status /= HM_OK) return
+
+    if (first) then
+      if (.not. all(finite(sig))) then
+        status = HM_ERR_INITIAL_STRESS
+        info(1:3) = sig([1, 2, 4])
+        return
+      end if
+      sig0 = sig([1, 2, 4])
+      if (all(sig0 == 0.0_wp)) sig0 = [par%p0, par%p0, 0.0_wp]
+      ! overlaps representable at the initial pressure (KAPPA_MAX)
+      p = 0.5_wp*(sig0(1) + sig0(2))
+      if (p > 0.0_wp) then
+        kappa = par%kn/(p*par%d0)
+        if (.not. kappa <= KAPPA_MAX) then
+          status = HM_ERR_STIFFNESS_RANGE
+          info = [kappa, KAPPA_MAX, p, par%d0]
+          return
+        end if
+      end if
+      call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
+    else
+      ! (d1, d2 >= 0.1 d0: an overlap of 90 % of the grain diameter is no state of the model)
+      bad = hmod_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
+                            0.1_wp*par%d0, par%ncoh)
+      if (bad /= 0) then
+        status = HM_ERR_STATE
+        info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]
+        return
+      end if
+      ! hmodel_update writes statev only once the update is known to be finite
+      call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info)
+    end if
+    if (status /= HM_OK) then
+      sig_start = sig
+      return
+    end if
+    nsub = hmodel_substeps(par, d2)
+
+    ! Plane strain in a 3D host [choice]: sigma_33 = (sigma_11 + sigma_22)/2, the 2D mean
+    ! stress; it does not feed back into the in-plane response. The out-of-plane diagonal of
+    ! DDSDDE (33, 13, 23) gets the mean in-plane normal stiffness so that hosts which expand
+    ! plane-strain elements to 3D see a regular matrix; those strains are required to be zero.
+    sig = 0.0_wp
+    sig([1, 2, 4]) = sig2
+    sig(3) = 0.5_wp*(sig2(1) + sig2(2))
+    ddsdde([1, 2, 4], [1, 2, 4]) = dd2
+    ddsdde(3, [1, 2, 4]) = 0.5_wp*(dd2(1, :) + dd2(2, :))
+    scale = max(0.5_wp*(dd2(1, 1) + dd2(2, 2)), tiny(1.0_wp))
+    do i = 3, 6
+      if (i /= 4) ddsdde(i, i) = scale
+    end do
+    status = HM_OK
+  end subroutine hmod_update
+
+  !> First call of the H-model: build the state from sig0 in a copy (of the entries the model
+  !> needs, NSTATV-independent), apply the first increment to it, and commit it only on success.
+  pure subroutine first_update(par, sig0, d2, statev, sig2, dd2, sig_start, status, info)
+    type(hmod_params), intent(in) :: par     !! parameters
+    real(wp), intent(in) :: sig0(3)        !! initial stress (11, 22, 12), compression > 0
+    real(wp), intent(in) :: d2(3)          !! strain increment (11, 22, gamma12)
+    real(wp), intent(inout) :: statev(:)   !! the model's STATEV entries, written on success
+    real(wp), intent(out) :: sig2(3)       !! new stress (11, 22, 12)
+    real(wp), intent(out) :: dd2(3, 3)     !! tangent
+    real(wp), intent(inout) :: sig_start(6) !! stress of the initial state (set on success)
+    integer, intent(out) :: status         !! HM_OK or an HM_ERR_* code
+    real(wp), intent(out) :: info(4)       !! details for the message
+    real(wp) :: st(size(statev)), s0(3)
+    dd2 = 0.0_wp
+    st = statev
+    call hmodel_init(par, sig0, st, s0, status, info)
+    sig2 = s0
+    if (status /= HM_OK) return
+    call hmodel_update(par, d2, st, sig2, dd2, status, info)
+    if (status /= HM_OK) return
+    sig_start = [s0(1), s0(2), 0.5_wp*(s0(1) + s0(2)), s0(3), 0.0_wp, 0.0_wp]
+    statev = st
+  end subroutine first_update
+
+  !> Range of alpha_0 for which an isotropic state has admissible forces (|T1| <= tan(phi_g) N1):
+  !> bisection on the closed form of hmod_physics:isotropic_ratio. Returns amin > amax if empty.
+  pure subroutine admissible_alpha0_range(mu, amin, amax)
+    real(wp), intent(in) :: mu           !! tan(phi_g)
+    real(wp), intent(out) :: amin, amax  !! admissible range of alpha_0 (rad)
+    real(wp) :: a, b, m, astar
+    integer :: it
+    ! |ratio| vanishes at astar (about 53 deg), increases away from it on (0, 90) deg.
+    a = 30.0_wp*deg
+    b = 70.0_wp*deg
+    do it = 1, 200
+      m = 0.5_wp*(a + b)
+      if (isotropic_ratio(m) < 0.0_wp) then
+        a = m
+      else
+        b = m
+      end if
+    end do
+    astar = 0.5_wp*(a + b)
+    a = 1.0e-6_wp
+    b = astar
+    do it = 1, 200
+      m = 0.5_wp*(a + b)
+      if (abs(isotropic_ratio(m)) > mu) then
+        a = m
+      else
+        b = m
+      end if
+    end do
+    amin = b
+    a = astar
+    b = 90.0_wp*deg - 1.0e-9_wp
+    do it = 1, 200
+      m = 0.5_wp*(a + b)
+      if (abs(isotropic_ratio(m)) > mu) then
+        b = m
+      else
+        a = m
+      end if
+    end do
+    amax = a
+  end subroutine admissible_alpha0_range
+
+  !> A message a user can act on, for a status code of the H-model and its info values. Numbers
+  !> are written with num() (never a fixed width, so never Fortran's overflow asterisks).
+  function hmod_message(status, info, props) result(msg)
+    integer, intent(in) :: status      !! HM_* code
+    real(wp), intent(in) :: info(4)    !! details returned with it
+    real(wp), intent(in) :: props(:)   !! PROPS of the call (for names and ranges)
+    character(len=HM_MSG_LEN) :: msg
+    real(wp) :: amin, amax
+    select case (status)
+    case (HM_ERR_NO_CONVERGENCE)
+      if (info(1) >= 1.0_wp) then
+        msg = 'the hexagon solve failed at direction '//num(info(1))//' (theta = '// &
+              num(info(2), 5)//' deg): increment refused, stress and state unchanged; '// &
+              'cut the time step back'
+      else
+        msg = 'the update gave a non-finite stress, tangent or state: increment refused, '// &
+              'stress and state unchanged; cut the time step back'
+      end if
+    case (HM_ERR_NPROPS)
+      msg = 'too few material constants: NPROPS = '//num(info(1))//', the H-microdirectional '// &
+            'model (MODEL = 1) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, ALPHA0, RG, '// &
+            'NDIR, P0, DE_SUB, DE_MAX)'
+    case (HM_ERR_BAD_PARAMETER)
+      msg = bad_parameter_message(info, pname(prop_entry(info, props)), &
+                                  hmod_prop_range(prop_entry(info, props), props))
+    case (HM_ERR_NSTATV)
+      msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
+            num(info(2))//' for NDIR = '//num(info(3))//' (7 + 5*NDIR); set *DEPVAR to at '// &
+            'least that'
+    case (HM_ERR_NTENS)
+      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
+            ', NSHR = '//num(info(3))//'; the 2D model needs plane strain (NTENS = 4) or '// &
+            '3D-expanded plane strain (NTENS = 6 with zero out-of-plane strain); plane stress '// &
+            'is not supported'
+    case (HM_ERR_INADMISSIBLE_INITIAL)
+      if (info(4) < 0.0_wp) then
+        msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
+              num(info(2), 5)//' deg) would need a tensile side force, T1/N1 = '// &
+              num(info(3), 5)//' > tan(ALPHA0) = '//num(-info(4), 5)//', and a hexagon '// &
+              'cannot hold one (N1 sin(alpha) - T1 cos(alpha) >= 0; docs/hmodel.md, no '// &
+              'tension): make the initial stress less anisotropic or ALPHA0 larger'
+        return
+      end if
+      call admissible_alpha0_range(info(4), amin, amax)
+      msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
+            num(info(2), 5)//' deg) would need |T1|/N1 = '//num(info(3), 5)//' > tan(PHI_G) = '// &
+            num(info(4), 5)//'. Under isotropic stress ALPHA0 must lie in ['//num(amin/deg, 4)// &
+            ', '//num(amax/deg, 4)//'] deg for PHI_G = '//num(atan(info(4))/deg, 4)// &
+            ' deg; an anisotropic initial stress narrows this range'
+    case (HM_ERR_INITIAL_STRESS)
+      if (info(4) < 0.0_wp) then
+        msg = 'initial stress (11, 22, 12) = ('//num(-info(1))//', '//num(-info(2))//', '// &
+              num(-info(3))//') (tension positive) cannot be carried: the contact overlaps it '// &
+              'needs are not small against the grain size (forces of order kn rg); raise KN '// &
+              'or RG, or lower the initial stress'
+      else
+        msg = 'initial stress not compressive: in-plane stress (11, 22, 12) = ('// &
+              num(-info(1))//', '//num(-info(2))//', '//num(-info(3))//') (tension '// &
+              'positive); give a compressive STRESS on the first call (*INITIAL CONDITIONS, '// &
+              'TYPE=STRESS) or P0 > 0 in PROPS'
+      end if
+    case (HM_ERR_STIFFNESS_RANGE)
+      msg = 'contact stiffness out of the representable range: kn/(2 rg p) = '// &
+            num(info(1), 4)//' at the initial mean pressure p = '//num(info(3), 5)// &
+            ' (KN = '//num(prop(props, HP_KN))//', RG = '//num(prop(props, HP_RG))// &
+            '); the contact overlaps p/kn would be below '//num(1.0_wp/info(2), 2)// &
+            ' of the grain size and the forces would lose their precision. kn/(2 rg p) '// &
+            'must be at most '//num(info(2), 2)//': lower KN, or check the units of KN, RG '// &
+            'and the stress (one system for all)'
+    case (HM_ERR_OUT_OF_PLANE)
+      msg = 'out-of-plane strain increments (33, 13, 23) = ('//num(-info(1))//', '// &
+            num(-info(2))//', '//num(-info(3))//') are not zero: the H-microdirectional '// &
+            'model is 2D (plane strain) and cannot be used with 3D elements'
+    case (HM_ERR_STATE)
+      msg = state_message(info, sname(state_entry(info), props), INVARIANTS)
+    case default
+      msg = common_message(status, info)
+    end select
+  end function hmod_message
+
+end module hmod_model
