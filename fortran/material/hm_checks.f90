@@ -38,6 +38,7 @@ module hm_checks
   public :: check_model_props, de_max_ok, de_sub_min_for, substeps_ok, layout_name
   public :: state_header_ok, check_call, params_info, prop, common_message, de_sub_range
   public :: de_max_range, bad_parameter_message, state_message, state_entry, prop_entry
+  public :: table_row, first_nonfinite
 
 contains
 
@@ -49,7 +50,6 @@ contains
     integer, intent(in) :: n           !! PROPS entries the model reads
     integer, intent(out) :: status     !! HM_OK or HM_ERR_NPROPS, _BAD_MODEL, _BAD_PARAMETER
     integer, intent(out) :: bad        !! offending PROPS index (0 if none)
-    integer :: i
     bad = 0
     if (size(props) < 1) then
       status = HM_ERR_NPROPS
@@ -65,14 +65,39 @@ contains
       status = HM_ERR_NPROPS
       return
     end if
-    do i = 1, n
+    bad = first_nonfinite(props, 1, n)
+    if (bad /= 0) status = HM_ERR_BAD_PARAMETER
+  end subroutine check_model_props
+  !> Row i of a model's table of names, units and meanings ('' when i is out of range).
+  pure subroutine table_row(i, names, units, descs, name, unit, desc)
+    integer, intent(in) :: i                        !! row (PROPS or STATEV index)
+    character(len=*), intent(in) :: names(:)        !! the table's names
+    character(len=*), intent(in) :: units(:)        !! units
+    character(len=*), intent(in) :: descs(:)        !! meanings
+    character(len=*), intent(out) :: name, unit, desc  !! row i
+    name = ''
+    unit = ''
+    desc = ''
+    if (i < 1 .or. i > size(names)) return
+    name = names(i)
+    unit = units(i)
+    desc = descs(i)
+  end subroutine table_row
+
+  !> The first of PROPS(i0:i1) (as far as PROPS goes) that is not finite, 0 if none.
+  pure integer function first_nonfinite(props, i0, i1) result(bad)
+    real(wp), intent(in) :: props(:)   !! PROPS
+    integer, intent(in) :: i0, i1      !! range of indices
+    integer :: i
+    bad = 0
+    do i = i0, min(i1, size(props))
       if (.not. finite(props(i))) then
-        status = HM_ERR_BAD_PARAMETER
         bad = i
         return
       end if
     end do
-  end subroutine check_model_props
+  end function first_nonfinite
+
   !> DE_MAX as given: 0 (the default) or within [DE_MAX_MIN, DE_MAX_MAX].
   pure logical function de_max_ok(x)
     real(wp), intent(in) :: x  !! PROPS value of DE_MAX

@@ -35,6 +35,8 @@ module hm_contract
     procedure(state_info_i), deferred, nopass :: state_info
     procedure(update_i), deferred, nopass :: update
     procedure(message_i), deferred, nopass :: message
+    procedure :: prop_name => contract_prop_name
+    procedure :: state_name => contract_state_name
   end type material_model
 
   abstract interface
@@ -98,5 +100,32 @@ module hm_contract
       character(len=HM_MSG_LEN) :: msg
     end function message_i
   end interface
+
+contains
+
+  !> Name of PROPS(i) of the model ('' out of range).
+  pure function contract_prop_name(self, i) result(name)
+    class(material_model), intent(in) :: self   !! the model
+    integer, intent(in) :: i                    !! PROPS index
+    character(len=PROP_NAME_LEN) :: name
+    character(len=PROP_UNIT_LEN) :: unit
+    character(len=PROP_DESC_LEN) :: desc
+    call self%prop_info(i, name, unit, desc)
+  end function contract_prop_name
+
+  !> Name of STATEV(i) in the layout that PROPS imply ('' out of range).
+  pure function contract_state_name(self, i, props) result(name)
+    class(material_model), intent(in) :: self   !! the model
+    integer, intent(in) :: i                    !! STATEV index
+    real(wp), intent(in) :: props(:)            !! PROPS of the call
+    character(len=STATE_NAME_LEN) :: name
+    character(len=STATE_UNIT_LEN) :: unit
+    character(len=STATE_DESC_LEN) :: desc
+    real(wp) :: info(4)
+    integer :: nstatv, ndir, ncoh, status
+    call self%check_props(props, nstatv, ndir, ncoh, status, info)
+    name = ''
+    if (nstatv > 0) call self%state_info(i, ndir, ncoh, name, unit, desc)
+  end function contract_state_name
 
 end module hm_contract

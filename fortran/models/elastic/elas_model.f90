@@ -23,7 +23,7 @@ module elas_model
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, S_INIT, S_MODEL, S_NDIR, DE_MAX_MAX, &
                        check_model_props, check_call, params_info, prop_entry, state_entry, &
-                       common_message, bad_parameter_message, state_message
+                       common_message, bad_parameter_message, state_message, table_row
   use hm_contract, only: material_model, model_info
   implicit none
   private
@@ -43,6 +43,8 @@ module elas_model
        'initial isotropic pressure, compression positive (used if STRESS = 0), >= 0']
   character(len=STATE_NAME_LEN), parameter :: snames(ELAS_NSTATV) = &
        [character(len=STATE_NAME_LEN) :: 'INIT', 'MODEL', 'NDIR']
+  character(len=STATE_UNIT_LEN), parameter :: sunits(ELAS_NSTATV) = &
+       [character(len=STATE_UNIT_LEN) :: '-', '-', '-']
   character(len=STATE_DESC_LEN), parameter :: sdescs(ELAS_NSTATV) = [character(len=STATE_DESC_LEN) :: &
        '0 before the first call, 1 once initialised', 'model id the state was made for (0)', &
        'direction count (0: the model has none)']
@@ -65,13 +67,8 @@ contains
   !> Id, title and sizes (hm_contract).
   pure function elas_info() result(mi)
     type(model_info) :: mi
-    mi%id = ELAS_ID
-    mi%title = 'isotropic linear elasticity (3D)'
-    mi%nprops_min = ELAS_NPROPS
-    mi%nprops_max = ELAS_NPROPS
-    mi%nprops_host = ELAS_NPROPS
-    mi%nheader = ELAS_NSTATV
-    mi%dims = 3
+    mi = model_info(id=ELAS_ID, title='isotropic linear elasticity (3D)', nprops_min=ELAS_NPROPS, &
+                    nprops_max=ELAS_NPROPS, nprops_host=ELAS_NPROPS, nheader=ELAS_NSTATV)
   end function elas_info
 
   !> Name, unit and meaning of PROPS(i).
@@ -80,13 +77,7 @@ contains
     character(len=PROP_NAME_LEN), intent(out) :: name     !! name
     character(len=PROP_UNIT_LEN), intent(out) :: unit     !! unit
     character(len=PROP_DESC_LEN), intent(out) :: desc     !! meaning and range
-    name = ''
-    unit = ''
-    desc = ''
-    if (i < 1 .or. i > ELAS_NPROPS) return
-    name = names(i)
-    unit = units(i)
-    desc = descs(i)
+    call table_row(i, names, units, descs, name, unit, desc)
   end subroutine elas_prop_info
 
   !> Name, unit and meaning of STATEV(i).
@@ -95,13 +86,8 @@ contains
     character(len=STATE_NAME_LEN), intent(out) :: name     !! name
     character(len=STATE_UNIT_LEN), intent(out) :: unit     !! unit
     character(len=STATE_DESC_LEN), intent(out) :: desc     !! meaning
-    name = ''
-    unit = ''
-    desc = ''
-    if (i < 1 .or. i > ELAS_NSTATV .or. ndir < 0 .or. ncoh < 0) return
-    name = snames(i)
-    unit = '-'
-    desc = sdescs(i)
+    call table_row(i, snames, sunits, sdescs, name, unit, desc)
+    if (ndir /= 0 .or. ncoh /= 1) name = ''   ! (no other layout)
   end subroutine elas_state_info
 
   !> Validate PROPS: E, NU, P0 and the index of the first bad one.
@@ -254,9 +240,7 @@ contains
       msg = 'the elastic update overflowed (E times the strain increment is not a finite '// &
             'number): increment refused, stress and state unchanged'
     case (HM_ERR_STATE)
-      msg = state_message(info, '', 'INIT, MODEL, NDIR = 0')
-      if (state_entry(info) > 0) msg = state_message(info, snames(min(state_entry(info), 3)), &
-                                                     'INIT, MODEL, NDIR = 0')
+      msg = state_message(info, 'INIT', 'INIT, MODEL, NDIR = 0')
     case default
       msg = common_message(status, info)
     end select

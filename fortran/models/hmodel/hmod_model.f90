@@ -52,17 +52,12 @@ contains
   !> Id, title and sizes (hm_contract).
   pure function hmod_info() result(mi)
     type(model_info) :: mi
-    mi%id = HMOD_ID
-    mi%title = 'H-microdirectional (2D, plane strain)'
-    mi%nprops_min = HMOD_NPROPS_MIN
-    mi%nprops_max = HMOD_NPROPS
     ! [choice] hosts with a fixed parameter table (PLAXIS UDSM) get the paper model's 10 entries
     ! without the optional renewal entries: existing projects keep their table; the renewal is
     ! reached through the UMAT and C interfaces (docs/critical_state.md)
-    mi%nprops_host = HMOD_NPROPS_MIN
-    mi%nheader = HMOD_NHEADER
-    mi%dims = 2
-    mi%islide = HS_FRAC_SLIDE
+    mi = model_info(id=HMOD_ID, title='H-microdirectional (2D, plane strain)', &
+                    nprops_min=HMOD_NPROPS_MIN, nprops_max=HMOD_NPROPS, &
+                    nprops_host=HMOD_NPROPS_MIN, nheader=HMOD_NHEADER, dims=2, islide=HS_FRAC_SLIDE)
   end function hmod_info
 
   !> PROPS of this model: their STATEV layout (hm_contract).
@@ -75,37 +70,10 @@ contains
     real(wp), intent(out) :: info(4)   !! details for the message
     type(hmod_params) :: par
     call checked_params(props, par, status, info)
-    nstatv = 0
-    ndir = 0
-    ncoh = 1
-    if (status /= HM_OK) return
     ndir = par%ndir
     ncoh = par%ncoh
-    nstatv = hmod_nstatv(par%ndir, par%ncoh)
+    nstatv = merge(hmod_nstatv(par%ndir, par%ncoh), 0, status == HM_OK)
   end subroutine hmod_check_props
-
-  !> Name of PROPS(i).
-  pure function pname(i) result(name)
-    integer, intent(in) :: i   !! PROPS index
-    character(len=PROP_NAME_LEN) :: name
-    character(len=PROP_UNIT_LEN) :: unit
-    character(len=PROP_DESC_LEN) :: desc
-    call hmod_prop_info(i, name, unit, desc)
-  end function pname
-
-  !> Name of STATEV(i) of the state that PROPS imply (for messages).
-  pure function sname(i, props) result(name)
-    integer, intent(in) :: i           !! STATEV index
-    real(wp), intent(in) :: props(:)   !! PROPS of the call
-    character(len=STATE_NAME_LEN) :: name
-    character(len=STATE_UNIT_LEN) :: unit
-    character(len=STATE_DESC_LEN) :: desc
-    real(wp) :: info(4)
-    integer :: nstatv, ndir, ncoh, status
-    call hmod_check_props(props, nstatv, ndir, ncoh, status, info)
-    if (status /= HM_OK) ndir = nint(max(0.0_wp, min(1.0e6_wp, prop(props, HP_NDIR))))
-    call hmod_state_info(i, ndir, ncoh, name, unit, desc)
-  end function sname
 
   !> PROPS validated, with the details of a refusal.
   pure subroutine checked_params(props, par, status, info)
@@ -284,6 +252,7 @@ contains
     real(wp), intent(in) :: info(4)    !! details returned with it
     real(wp), intent(in) :: props(:)   !! PROPS of the call (for names and ranges)
     character(len=HM_MSG_LEN) :: msg
+    type(hmod_material) :: me   ! (for the contract's names of PROPS and STATEV entries)
     real(wp) :: amin, amax
     select case (status)
     case (HM_ERR_NO_CONVERGENCE)
@@ -300,7 +269,7 @@ contains
             'model (MODEL = 1) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, ALPHA0, RG, '// &
             'NDIR, P0, DE_SUB, DE_MAX)'
     case (HM_ERR_BAD_PARAMETER)
-      msg = bad_parameter_message(info, pname(prop_entry(info, props)), &
+      msg = bad_parameter_message(info, me%prop_name(prop_entry(info, props)), &
                                   hmod_prop_range(prop_entry(info, props), props))
     case (HM_ERR_NSTATV)
       msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
@@ -351,7 +320,7 @@ contains
             num(-info(2))//', '//num(-info(3))//') are not zero: the H-microdirectional '// &
             'model is 2D (plane strain) and cannot be used with 3D elements'
     case (HM_ERR_STATE)
-      msg = state_message(info, sname(state_entry(info), props), INVARIANTS)
+      msg = state_message(info, me%state_name(state_entry(info), props), INVARIANTS)
     case default
       msg = common_message(status, info)
     end select

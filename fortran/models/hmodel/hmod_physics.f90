@@ -29,14 +29,11 @@ module hmod_physics
 
 contains
 
+  !> The hexagon solver's constants of the parameters.
   pure function hex_constants(par) result(hp)
-    type(hmod_params), intent(in) :: par
+    type(hmod_params), intent(in) :: par   !! parameters
     type(hex_params) :: hp
-    hp%kn = par%kn
-    hp%kt = par%kt
-    hp%mu = par%mu
-    hp%d0 = par%d0
-    hp%h = par%h
+    hp = hex_params(kn=par%kn, kt=par%kt, mu=par%mu, d0=par%d0, h=par%h)
   end function hex_constants
 
   !> Number of sub-increments for a strain increment: its largest principal magnitude

@@ -25,7 +25,7 @@ module hmod_props
   use hm_status, only: HM_OK, HM_ERR_BAD_PARAMETER
   use hm_checks, only: PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, RANGE_LEN, DE_MAX_DEFAULT, &
                        LAMBDA_MAX, check_model_props, de_max_ok, substeps_ok, de_sub_range, &
-                       de_max_range, prop
+                       de_max_range, prop, first_nonfinite, table_row
   implicit none
   private
 
@@ -93,13 +93,7 @@ contains
     character(len=PROP_NAME_LEN), intent(out) :: name     !! name, e.g. 'KN'
     character(len=PROP_UNIT_LEN), intent(out) :: unit     !! unit, e.g. 'force/length'
     character(len=PROP_DESC_LEN), intent(out) :: desc     !! meaning and range
-    name = ''
-    unit = ''
-    desc = ''
-    if (i < 1 .or. i > HMOD_NPROPS) return
-    name = hm_names(i)
-    unit = hm_units(i)
-    desc = hm_descs(i)
+    call table_row(i, hm_names, hm_units, hm_descs, name, unit, desc)
   end subroutine hmod_prop_info
 
   !> Read and validate PROPS. On failure `status` is set and `bad` names the offending index.
@@ -109,17 +103,14 @@ contains
     integer, intent(out) :: status          !! HM_OK or an HM_ERR_* code
     integer, intent(out) :: bad             !! offending PROPS index (0 if none)
     real(wp) :: x, lam, ab
-    integer :: i
 
     call check_model_props(props, HMOD_ID, HMOD_NPROPS_MIN, status, bad)
     if (status /= HM_OK) return
-    do i = HMOD_NPROPS_MIN + 1, min(size(props), HMOD_NPROPS)
-      if (.not. finite(props(i))) then
-        status = HM_ERR_BAD_PARAMETER
-        bad = i
-        return
-      end if
-    end do
+    bad = first_nonfinite(props, HMOD_NPROPS_MIN + 1, HMOD_NPROPS)
+    if (bad /= 0) then
+      status = HM_ERR_BAD_PARAMETER
+      return
+    end if
     lam = 0.0_wp
     ab = 0.0_wp
     if (size(props) >= HP_LAMBDA_H) lam = props(HP_LAMBDA_H)

@@ -39,14 +39,9 @@ contains
   !> Id, title and sizes (hm_contract).
   pure function mdir_info() result(mi)
     type(model_info) :: mi
-    mi%id = MDIR_ID
-    mi%title = 'microdirectional (3D)'
-    mi%nprops_min = MDIR_NPROPS
-    mi%nprops_max = MDIR_NPROPS
-    mi%nprops_host = MDIR_NPROPS
-    mi%nheader = MDIR_NHEADER
-    mi%dims = 3
-    mi%islide = MDS_FRAC_SLIDE
+    mi = model_info(id=MDIR_ID, title='microdirectional (3D)', nprops_min=MDIR_NPROPS, &
+                    nprops_max=MDIR_NPROPS, nprops_host=MDIR_NPROPS, nheader=MDIR_NHEADER, &
+                    dims=3, islide=MDS_FRAC_SLIDE)
   end function mdir_info
 
   !> STATEV names with the contract's arguments (no cohorts in this model).
@@ -69,37 +64,10 @@ contains
     real(wp), intent(out) :: info(4)   !! details for the message
     type(mdir_params) :: par
     call checked_params(props, par, status, info)
-    nstatv = 0
-    ndir = 0
-    ncoh = 1
-    if (status /= HM_OK) return
     ndir = par%ndir
     ncoh = 1
-    nstatv = mdir_nstatv(par%ndir)
+    nstatv = merge(mdir_nstatv(par%ndir), 0, status == HM_OK)
   end subroutine mdir_check_props
-
-  !> Name of PROPS(i).
-  pure function pname(i) result(name)
-    integer, intent(in) :: i   !! PROPS index
-    character(len=PROP_NAME_LEN) :: name
-    character(len=PROP_UNIT_LEN) :: unit
-    character(len=PROP_DESC_LEN) :: desc
-    call mdir_prop_info(i, name, unit, desc)
-  end function pname
-
-  !> Name of STATEV(i) of the state that PROPS imply (for messages).
-  pure function sname(i, props) result(name)
-    integer, intent(in) :: i           !! STATEV index
-    real(wp), intent(in) :: props(:)   !! PROPS of the call
-    character(len=STATE_NAME_LEN) :: name
-    character(len=STATE_UNIT_LEN) :: unit
-    character(len=STATE_DESC_LEN) :: desc
-    real(wp) :: info(4)
-    integer :: nstatv, ndir, ncoh, status
-    call mdir_check_props(props, nstatv, ndir, ncoh, status, info)
-    if (status /= HM_OK) ndir = nint(max(0.0_wp, min(1.0e6_wp, prop(props, MDP_NDIR))))
-    call mdir_state_info(i, ndir, name, unit, desc)
-  end function sname
 
   !> PROPS validated, with the details of a refusal.
   pure subroutine checked_params(props, par, status, info)
@@ -192,6 +160,7 @@ contains
     real(wp), intent(in) :: info(4)    !! details returned with it
     real(wp), intent(in) :: props(:)   !! PROPS of the call
     character(len=HM_MSG_LEN) :: msg
+    type(mdir_material) :: me   ! (for the contract's names of PROPS and STATEV entries)
     select case (status)
     case (HM_ERR_NO_CONVERGENCE)
       if (info(4) == 1.0_wp) then
@@ -206,7 +175,7 @@ contains
             'model (MODEL = 2) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, THETA_E, DENS, '// &
             'LAMBDA, NDIR, P0, DE_SUB, DE_MAX)'
     case (HM_ERR_BAD_PARAMETER)
-      msg = bad_parameter_message(info, pname(prop_entry(info, props)), &
+      msg = bad_parameter_message(info, me%prop_name(prop_entry(info, props)), &
                                   mdir_prop_range(prop_entry(info, props), props))
     case (HM_ERR_NSTATV)
       msg = 'too few state variables: NSTATV = '//num(info(1))//', the microdirectional model '// &
@@ -229,7 +198,7 @@ contains
             'have no compressive mean; give a compressive STRESS on the first call (*INITIAL '// &
             'CONDITIONS, TYPE=STRESS) or P0 > 0'
     case (HM_ERR_STATE)
-      msg = state_message(info, sname(state_entry(info), props), INVARIANTS)
+      msg = state_message(info, me%state_name(state_entry(info), props), INVARIANTS)
     case default
       msg = common_message(status, info)
     end select

@@ -54,12 +54,11 @@ module mdir_physics
 
 contains
 
+  !> The contact law's constants of the parameters.
   pure function contact_constants(par) result(cp)
-    type(mdir_params), intent(in) :: par
+    type(mdir_params), intent(in) :: par   !! parameters
     type(contact_params) :: cp
-    cp%en = par%en
-    cp%et = par%et
-    cp%mu = par%mu
+    cp = contact_params(en=par%en, et=par%et, mu=par%mu)
   end function contact_constants
 
 

@@ -23,7 +23,7 @@ module mdir_props
   use hm_sphere, only: sphere_rule_index
   use hm_checks, only: PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, RANGE_LEN, DE_MAX_DEFAULT, &
                        LAMBDA_MAX, check_model_props, de_max_ok, substeps_ok, de_sub_range, &
-                       de_max_range, prop
+                       de_max_range, prop, table_row
   implicit none
   private
 
@@ -83,13 +83,7 @@ contains
     character(len=PROP_NAME_LEN), intent(out) :: name     !! name, e.g. 'KN'
     character(len=PROP_UNIT_LEN), intent(out) :: unit     !! unit, e.g. 'force/length'
     character(len=PROP_DESC_LEN), intent(out) :: desc     !! meaning and range
-    name = ''
-    unit = ''
-    desc = ''
-    if (i < 1 .or. i > MDIR_NPROPS) return
-    name = md_names(i)
-    unit = md_units(i)
-    desc = md_descs(i)
+    call table_row(i, md_names, md_units, md_descs, name, unit, desc)
   end subroutine mdir_prop_info
 
   !> Read and validate the PROPS of the microdirectional model (MODEL = 2). On failure
