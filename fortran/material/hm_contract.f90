@@ -8,19 +8,24 @@
 !> NAME_model.f90 defining the type and these procedures; one line in hm_material's registry.
 module hm_contract
   use hm_kinds, only: wp
+  use hm_status
+  use hm_text, only: num
   use hm_checks, only: HM_MSG_LEN, TITLE_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, &
-                       STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN
+                       STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN, RANGE_LEN, common_message, &
+                       bad_parameter_message, prop_entry
   implicit none
   private
 
   !> What a host needs to know of a model before calling it.
   type, public :: model_info
     integer :: id = -1                       !! model id (PROPS(1))
+    character(len=TITLE_LEN) :: name = ''    !! e.g. 'H-microdirectional'
     character(len=TITLE_LEN) :: title = ''   !! e.g. 'H-microdirectional (2D, plane strain)'
     integer :: nprops_min = 0                !! PROPS entries it needs
     integer :: nprops_max = 0                !! PROPS entries it reads (optional ones included)
     integer :: nprops_host = 0               !! entries of a fixed parameter table (PLAXIS UDSM)
     integer :: nheader = 0                   !! named STATEV entries before any per-direction block
+    character(len=TITLE_LEN) :: nstatv_rule = ''  !! NSTATV as a formula, e.g. '7 + 5*NDIR'
     integer :: dims = 3                      !! 2: plane strain (11, 22, 12), 3: 3D
     !> STATEV entry that is > 0 when the last response was not elastic (a fraction of sliding
     !> contacts: PLAXIS' IPL), 0 if the model has none
@@ -35,6 +40,8 @@ module hm_contract
     procedure(state_info_i), deferred, nopass :: state_info
     procedure(update_i), deferred, nopass :: update
     procedure(message_i), deferred, nopass :: message
+    procedure(prop_range_i), deferred, nopass :: prop_range
+    procedure :: shared_message => contract_message
     procedure :: prop_name => contract_prop_name
     procedure :: state_name => contract_state_name
   end type material_model
@@ -99,9 +106,61 @@ module hm_contract
       real(wp), intent(in) :: props(:)   !! PROPS of the call
       character(len=HM_MSG_LEN) :: msg
     end function message_i
+
+    !> The range of values that works for PROPS(i), for the message of a refusal.
+    function prop_range_i(i, props) result(txt)
+      import :: wp, RANGE_LEN
+      integer, intent(in) :: i           !! PROPS index
+      real(wp), intent(in) :: props(:)   !! PROPS of the call (a bound may depend on another)
+      character(len=RANGE_LEN) :: txt
+    end function prop_range_i
   end interface
 
 contains
+
+  !> The messages every model words the same way, from its contract (title, PROPS names and
+  !> ranges, dimension): too few PROPS or STATEV, a PROPS entry out of range, a stress layout
+  !> the model cannot take; the model-independent ones (hm_checks) otherwise. A model's own
+  !> message function falls back on it.
+  function contract_message(self, status, info, props) result(msg)
+    class(material_model), intent(in) :: self   !! the model
+    integer, intent(in) :: status      !! HM_* code
+    real(wp), intent(in) :: info(4)    !! details returned with it
+    real(wp), intent(in) :: props(:)   !! PROPS of the call
+    character(len=HM_MSG_LEN) :: msg
+    type(model_info) :: mi
+    character(len=:), allocatable :: names
+    integer :: i
+    mi = self%info()
+    select case (status)
+    case (HM_ERR_NPROPS)
+      names = trim(self%prop_name(1))
+      do i = 2, nint(max(1.0_wp, min(real(mi%nprops_max, wp), info(2))))
+        names = names//', '//trim(self%prop_name(i))
+      end do
+      msg = 'too few material constants: NPROPS = '//num(info(1))//', the '//trim(mi%name)// &
+            ' model (MODEL = '//num(real(mi%id, wp))//') reads '//num(info(2))//' ('//names//')'
+    case (HM_ERR_BAD_PARAMETER)
+      i = prop_entry(info, props)
+      msg = bad_parameter_message(info, self%prop_name(i), self%prop_range(i, props))
+    case (HM_ERR_NSTATV)
+      msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
+            num(info(2))//' for NDIR = '//num(info(3))//' ('//trim(mi%nstatv_rule)//'); set '// &
+            '*DEPVAR to at least that'
+    case (HM_ERR_NTENS)
+      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
+            ', NSHR = '//num(info(3))//'; '
+      if (mi%dims == 2) then
+        msg = trim(msg)//' the 2D model needs plane strain (NTENS = 4) or 3D-expanded plane '// &
+              'strain (NTENS = 6 with zero out-of-plane strain); plane stress is not supported'
+      else
+        msg = trim(msg)//' the 3D model needs NTENS = 6 (3D) or NTENS = 4 (plane strain, '// &
+              'axisymmetric: 13 and 23 are zero by symmetry); plane stress is not supported'
+      end if
+    case default
+      msg = common_message(status, info)
+    end select
+  end function contract_message
 
   !> Name of PROPS(i) of the model ('' out of range).
   pure function contract_prop_name(self, i) result(name)

@@ -21,9 +21,9 @@ module elas_model
   use hm_text, only: num
   use hm_tensor, only: strain_emax
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
-                       STATE_UNIT_LEN, STATE_DESC_LEN, S_INIT, S_MODEL, S_NDIR, DE_MAX_MAX, &
-                       check_model_props, check_call, params_info, prop_entry, state_entry, &
-                       common_message, bad_parameter_message, state_message, table_row
+                       STATE_UNIT_LEN, STATE_DESC_LEN, RANGE_LEN, S_INIT, S_MODEL, S_NDIR, &
+                       DE_MAX_MAX, check_model_props, check_call, params_info, state_message, &
+                       table_row
   use hm_contract, only: material_model, model_info
   implicit none
   private
@@ -58,6 +58,7 @@ module elas_model
     procedure, nopass :: state_info => elas_state_info
     procedure, nopass :: update => elas_update
     procedure, nopass :: message => elas_message
+    procedure, nopass :: prop_range => elas_prop_range
   end type elas_material
 
   public :: elastic_stiffness
@@ -67,8 +68,10 @@ contains
   !> Id, title and sizes (hm_contract).
   pure function elas_info() result(mi)
     type(model_info) :: mi
-    mi = model_info(id=ELAS_ID, title='isotropic linear elasticity (3D)', nprops_min=ELAS_NPROPS, &
-                    nprops_max=ELAS_NPROPS, nprops_host=ELAS_NPROPS, nheader=ELAS_NSTATV)
+    mi = model_info(id=ELAS_ID, name='isotropic linear elasticity', &
+                    title='isotropic linear elasticity (3D)', nprops_min=ELAS_NPROPS, &
+                    nprops_max=ELAS_NPROPS, nprops_host=ELAS_NPROPS, nheader=ELAS_NSTATV, &
+                    nstatv_rule='3')
   end function elas_info
 
   !> Name, unit and meaning of PROPS(i).
@@ -204,35 +207,8 @@ contains
     real(wp), intent(in) :: info(4)    !! details returned with it
     real(wp), intent(in) :: props(:)   !! PROPS of the call
     character(len=HM_MSG_LEN) :: msg
-    character(len=PROP_NAME_LEN) :: name
-    character(len=PROP_UNIT_LEN) :: unit
-    character(len=PROP_DESC_LEN) :: desc
-    integer :: i
+    type(elas_material) :: me   ! (for the contract's shared messages)
     select case (status)
-    case (HM_ERR_NPROPS)
-      msg = 'too few material constants: NPROPS = '//num(info(1))//', isotropic linear '// &
-            'elasticity (MODEL = 0) reads '//num(info(2))//' (MODEL, E, NU, P0)'
-    case (HM_ERR_BAD_PARAMETER)
-      i = prop_entry(info, props)
-      call elas_prop_info(i, name, unit, desc)
-      select case (i)
-      case (EP_E)
-        desc = 'must be finite and > 0'
-      case (EP_NU)
-        desc = 'must be in (-1, 0.5)'
-      case (EP_P0)
-        desc = 'must be finite and >= 0'
-      case default
-        desc = 'must be finite'
-      end select
-      msg = bad_parameter_message(info, name, desc)
-    case (HM_ERR_NSTATV)
-      msg = 'too few state variables: NSTATV = '//num(info(1))//', isotropic linear '// &
-            'elasticity needs '//num(info(2))//' (INIT, MODEL, NDIR); set *DEPVAR to at least that'
-    case (HM_ERR_NTENS)
-      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
-            ', NSHR = '//num(info(3))//'; the model needs NTENS = 6 (3D) or NTENS = 4 (plane '// &
-            'strain, axisymmetric); plane stress is not supported'
     case (HM_ERR_INITIAL_STRESS)
       msg = 'initial stress not finite: normal stresses (11, 22, 33) = ('//num(-info(1))//', '// &
             num(-info(2))//', '//num(-info(3))//') (tension positive)'
@@ -242,8 +218,26 @@ contains
     case (HM_ERR_STATE)
       msg = state_message(info, 'INIT', 'INIT, MODEL, NDIR = 0')
     case default
-      msg = common_message(status, info)
+      msg = me%shared_message(status, info, props)
     end select
   end function elas_message
+
+  !> The range that works for PROPS(i).
+  function elas_prop_range(i, props) result(txt)
+    integer, intent(in) :: i           !! PROPS index
+    real(wp), intent(in) :: props(:)   !! PROPS of the call
+    character(len=RANGE_LEN) :: txt
+    select case (i)
+    case (EP_E)
+      txt = 'must be finite and > 0'
+    case (EP_NU)
+      txt = 'must be in (-1, 0.5)'
+    case (EP_P0)
+      txt = 'must be finite and >= 0'
+    case default
+      txt = 'must be finite'
+    end select
+    if (size(props) < 0) txt = ''   ! (no bound depends on another entry)
+  end function elas_prop_range
 
 end module elas_model

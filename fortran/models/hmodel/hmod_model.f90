@@ -10,7 +10,7 @@ module hmod_model
   use hm_tensor, only: strain_emax_2d
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, check_call, params_info, prop, &
-                       common_message, bad_parameter_message, state_message, state_entry, prop_entry
+                       state_message, state_entry
   use hm_contract, only: material_model, model_info
   use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
                         hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG
@@ -43,6 +43,7 @@ module hmod_model
     procedure, nopass :: state_info => hmod_state_info
     procedure, nopass :: update => hmod_update
     procedure, nopass :: message => hmod_message
+    procedure, nopass :: prop_range => hmod_prop_range
   end type hmod_material
 
   public :: admissible_alpha0_range
@@ -55,9 +56,11 @@ contains
     ! [choice] hosts with a fixed parameter table (PLAXIS UDSM) get the paper model's 10 entries
     ! without the optional renewal entries: existing projects keep their table; the renewal is
     ! reached through the UMAT and C interfaces (docs/critical_state.md)
-    mi = model_info(id=HMOD_ID, title='H-microdirectional (2D, plane strain)', &
+    mi = model_info(id=HMOD_ID, name='H-microdirectional', &
+                    title='H-microdirectional (2D, plane strain)', &
                     nprops_min=HMOD_NPROPS_MIN, nprops_max=HMOD_NPROPS, &
-                    nprops_host=HMOD_NPROPS_MIN, nheader=HMOD_NHEADER, dims=2, islide=HS_FRAC_SLIDE)
+                    nprops_host=HMOD_NPROPS_MIN, nheader=HMOD_NHEADER, dims=2, islide=HS_FRAC_SLIDE, &
+                    nstatv_rule='7 + 5*NDIR; 7 + 18*NDIR with renewal')
   end function hmod_info
 
   !> PROPS of this model: their STATEV layout (hm_contract).
@@ -264,22 +267,6 @@ contains
         msg = 'the update gave a non-finite stress, tangent or state: increment refused, '// &
               'stress and state unchanged; cut the time step back'
       end if
-    case (HM_ERR_NPROPS)
-      msg = 'too few material constants: NPROPS = '//num(info(1))//', the H-microdirectional '// &
-            'model (MODEL = 1) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, ALPHA0, RG, '// &
-            'NDIR, P0, DE_SUB, DE_MAX)'
-    case (HM_ERR_BAD_PARAMETER)
-      msg = bad_parameter_message(info, me%prop_name(prop_entry(info, props)), &
-                                  hmod_prop_range(prop_entry(info, props), props))
-    case (HM_ERR_NSTATV)
-      msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
-            num(info(2))//' for NDIR = '//num(info(3))//' (7 + 5*NDIR); set *DEPVAR to at '// &
-            'least that'
-    case (HM_ERR_NTENS)
-      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
-            ', NSHR = '//num(info(3))//'; the 2D model needs plane strain (NTENS = 4) or '// &
-            '3D-expanded plane strain (NTENS = 6 with zero out-of-plane strain); plane stress '// &
-            'is not supported'
     case (HM_ERR_INADMISSIBLE_INITIAL)
       if (info(4) < 0.0_wp) then
         msg = 'initial state not admissible: hexagon '//num(info(1))//' (theta = '// &
@@ -322,7 +309,7 @@ contains
     case (HM_ERR_STATE)
       msg = state_message(info, me%state_name(state_entry(info), props), INVARIANTS)
     case default
-      msg = common_message(status, info)
+      msg = me%shared_message(status, info, props)
     end select
   end function hmod_message
 

@@ -10,7 +10,7 @@ module mdir_model
   use hm_tensor, only: strain_emax
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, check_call, params_info, prop, &
-                       common_message, bad_parameter_message, state_message, state_entry, prop_entry
+                       state_message, state_entry
   use hm_contract, only: material_model, model_info
   use mdir_props, only: MDIR_ID, mdir_params, mdir_params_from_props, mdir_prop_info, &
                         mdir_prop_range, MDIR_NPROPS, MDP_NDIR
@@ -32,6 +32,7 @@ module mdir_model
     procedure, nopass :: state_info => state_info_3
     procedure, nopass :: update => mdir_update
     procedure, nopass :: message => mdir_message
+    procedure, nopass :: prop_range => mdir_prop_range
   end type mdir_material
 
 contains
@@ -39,9 +40,10 @@ contains
   !> Id, title and sizes (hm_contract).
   pure function mdir_info() result(mi)
     type(model_info) :: mi
-    mi = model_info(id=MDIR_ID, title='microdirectional (3D)', nprops_min=MDIR_NPROPS, &
+    mi = model_info(id=MDIR_ID, name='microdirectional', title='microdirectional (3D)', &
+                    nprops_min=MDIR_NPROPS, &
                     nprops_max=MDIR_NPROPS, nprops_host=MDIR_NPROPS, nheader=MDIR_NHEADER, &
-                    dims=3, islide=MDS_FRAC_SLIDE)
+                    dims=3, islide=MDS_FRAC_SLIDE, nstatv_rule='18 + 4*NDIR')
   end function mdir_info
 
   !> STATEV names with the contract's arguments (no cohorts in this model).
@@ -170,22 +172,6 @@ contains
         msg = 'the microdirectional update gave a non-finite stress, tangent or state: '// &
               'increment refused, stress and state unchanged; cut the time step back'
       end if
-    case (HM_ERR_NPROPS)
-      msg = 'too few material constants: NPROPS = '//num(info(1))//', the microdirectional '// &
-            'model (MODEL = 2) reads '//num(info(2))//' (MODEL, KN, KT, PHI_G, THETA_E, DENS, '// &
-            'LAMBDA, NDIR, P0, DE_SUB, DE_MAX)'
-    case (HM_ERR_BAD_PARAMETER)
-      msg = bad_parameter_message(info, me%prop_name(prop_entry(info, props)), &
-                                  mdir_prop_range(prop_entry(info, props), props))
-    case (HM_ERR_NSTATV)
-      msg = 'too few state variables: NSTATV = '//num(info(1))//', the microdirectional model '// &
-            'needs '//num(info(2))//' for NDIR = '//num(info(3))//' (18 + 4*NDIR); set '// &
-            '*DEPVAR to at least that'
-    case (HM_ERR_NTENS)
-      msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
-            ', NSHR = '//num(info(3))//'; the 3D model needs NTENS = 6 (3D) or NTENS = 4 '// &
-            '(plane strain, axisymmetric: 13 and 23 are zero by symmetry); plane stress is '// &
-            'not supported'
     case (HM_ERR_INADMISSIBLE_INITIAL)
       msg = 'initial stress not admissible: direction '//num(info(1))//' would need a '// &
             'tensile normal force (scaled gn = '//num(info(2), 5)//' at mean pressure '// &
@@ -200,7 +186,7 @@ contains
     case (HM_ERR_STATE)
       msg = state_message(info, me%state_name(state_entry(info), props), INVARIANTS)
     case default
-      msg = common_message(status, info)
+      msg = me%shared_message(status, info, props)
     end select
   end function mdir_message
 
