@@ -11,6 +11,8 @@
  * `hmicro layout --markdown`.
  *
  * What ntens means depends on PROPS(1), the model:
+ *   MODEL = 0 (isotropic linear elasticity, 3D; PROPS = 0, E, NU, P0; NSTATV = 3): ntens = 6
+ *     or 4, every component may be non-zero. No soil model: an analytic answer for host tests.
  *   MODEL = 1 (H-microdirectional, 2D): plane strain. ntens = 4, or ntens = 6 for plane-strain
  *     elements that the host expands to 3D; with ntens = 6 the out-of-plane increments 33, 13
  *     and 23 must be zero (status HMICRO_ERR_OUT_OF_PLANE otherwise). Plane stress is refused.

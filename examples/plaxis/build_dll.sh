@@ -8,13 +8,13 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 out="${1:-hmicro_udsm.dll}"
 FC="${FC:-x86_64-w64-mingw32-gfortran}"
+# the kernel's sources in their dependency order: meson.build's kernel_sources (one list for
+# every build), then the UDSM entry
 src=()
-for f in core/hm_kinds core/hm_status core/hm_substep rules/hm_sphere material/hm_props \
-         material/hm_state rules/hm_circle models/hmodel/hmod_hexagon models/hmodel/hmod_physics \
-         models/microdir/mdir_contact models/microdir/mdir_physics material/hm_material \
-         abi/hm_umat abi/umat abi/hm_udsm; do
-  src+=("$root/fortran/$f.f90")
-done
+while IFS= read -r f; do
+  src+=("$root/$f")
+done < <(sed -n "/^kernel_sources = files(/,/^)/s/^ *'\(fortran\/[^']*\.f90\)',*/\1/p" "$root/meson.build")
+src+=("$root/fortran/abi/hm_udsm.f90")
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 # -static: no libgfortran DLL needed beside it; the .def file lists the exported names

@@ -7,7 +7,7 @@ from ..materials import HModel
 __all__ = ["props_table", "statev_table", "deck_snippet", "layout_markdown"]
 
 # Meaning of the STATEV entries by name stem; the names and indices themselves are the
-# kernel's (hm_state:state_name), so a change of layout shows up in the tables.
+# kernel's (hmod_state:hmod_state_name), so a change of layout shows up in the tables.
 _MEANING = {
     "INIT": "0 before the first call, 1 once initialised",
     "MODEL": "model id the state was made for",
