@@ -164,10 +164,9 @@ end subroutine hm_alpha0_range
 subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, n2, d1, d2, &
                      regime, e, status)
   use hm_kinds, only: wp
-  use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
+  use hm_status, only: HM_OK
+  use hm_material, only: material_state_check
   use hmod_props, only: hmod_params, hmod_params_from_props
-  use hmod_state, only: hmod_nstatv
-  use hm_checks, only: state_header_ok
   use hmod_physics, only: hmodel_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
@@ -179,16 +178,9 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
   integer :: bad
   theta = 0.0_wp; alpha = 0.0_wp; n1 = 0.0_wp; t1 = 0.0_wp; n2 = 0.0_wp
   d1 = 0.0_wp; d2 = 0.0_wp; e = 0.0_wp; regime = 0
-  call hmod_params_from_props(props, par, status, bad)
+  call material_state_check(props, statev, ndir, status)
+  if (status == HM_OK) call hmod_params_from_props(props, par, status, bad)
   if (status /= HM_OK) return
-  if (par%ndir /= ndir .or. nstatv < hmod_nstatv(ndir)) then
-    status = HM_ERR_NSTATV
-    return
-  end if
-  if (.not. state_header_ok(statev, par%model, ndir)) then
-    status = HM_ERR_STATE
-    return
-  end if
   call hmodel_fabric(par, statev, theta, alpha, n1, t1, n2, d1, d2, regime, e)
 end subroutine hm_fabric
 
@@ -237,10 +229,9 @@ end subroutine hm_sphere_points
 subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega, regime, &
                         incone, status)
   use hm_kinds, only: wp
-  use hm_status, only: HM_OK, HM_ERR_NSTATV, HM_ERR_STATE
+  use hm_status, only: HM_OK
+  use hm_material, only: material_state_check
   use mdir_props, only: mdir_params, mdir_params_from_props
-  use mdir_state, only: mdir_nstatv
-  use hm_checks, only: state_header_ok
   use mdir_physics, only: microdir_fabric
   implicit none
   integer, intent(in) :: nprops, nstatv, ndir
@@ -250,16 +241,9 @@ subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega,
   type(mdir_params) :: par
   integer :: bad
   n = 0.0_wp; w = 0.0_wp; g = 0.0_wp; gn = 0.0_wp; omega = 0.0_wp; regime = 0; incone = 0.0_wp
-  call mdir_params_from_props(props, par, status, bad)
+  call material_state_check(props, statev, ndir, status)
+  if (status == HM_OK) call mdir_params_from_props(props, par, status, bad)
   if (status /= HM_OK) return
-  if (par%ndir /= ndir .or. nstatv < mdir_nstatv(ndir)) then
-    status = HM_ERR_NSTATV
-    return
-  end if
-  if (.not. state_header_ok(statev, par%model, ndir)) then
-    status = HM_ERR_STATE
-    return
-  end if
   call microdir_fabric(par, statev, n, w, g, gn, omega, regime, incone)
 end subroutine hm_md_fabric
 

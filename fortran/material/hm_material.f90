@@ -8,7 +8,8 @@ module hm_material
   use hm_status
   use hm_text, only: num
   use hm_checks, only: HM_MSG_LEN, TITLE_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, &
-                       STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN, common_message
+                       STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN, common_message, &
+                       state_header_ok
   use hm_contract, only: material_model, model_info
   use elas_model, only: elas_material
   use hmod_model, only: hmod_material
@@ -22,6 +23,7 @@ module hm_material
   public :: HM_MSG_LEN
   public :: material_update, material_nstatv, material_message, material_layout
   public :: material_info, material_prop_info, material_state_info, model_id_of
+  public :: material_state_check
 
 contains
 
@@ -112,6 +114,26 @@ contains
     call model_for(id, m)
     call m%check_props(props, nstatv, ndir, ncoh, status, info)
   end subroutine material_layout
+
+  !> Whether STATEV holds an initialised state of the model of PROPS with `ndir` directions and
+  !> all its entries (for views of a state, e.g. the fabric): HM_OK, a PROPS error,
+  !> HM_ERR_NSTATV (another NDIR or too few entries) or HM_ERR_STATE (not initialised, or of
+  !> another model).
+  pure subroutine material_state_check(props, statev, ndir, status)
+    real(wp), intent(in) :: props(:)    !! PROPS
+    real(wp), intent(in) :: statev(:)   !! STATEV
+    integer, intent(in) :: ndir         !! directions the caller expects
+    integer, intent(out) :: status      !! HM_OK or an HM_ERR_* code
+    real(wp) :: info(4)
+    integer :: nstatv, nd, ncoh
+    call material_layout(props, nstatv, nd, ncoh, status, info)
+    if (status /= HM_OK) return
+    if (nd /= ndir .or. size(statev) < nstatv) then
+      status = HM_ERR_NSTATV
+    else if (.not. state_header_ok(statev, nint(props(1)), ndir)) then
+      status = HM_ERR_STATE
+    end if
+  end subroutine material_state_check
 
   !> State variables needed by the model and parameters in PROPS (0 with status if invalid).
   pure subroutine material_nstatv(props, nstatv, status, info)
