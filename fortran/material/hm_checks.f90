@@ -12,7 +12,8 @@
 !> | 3     | NDIR  | direction count the state was made for (0: none)    |
 module hm_checks
   use hm_kinds, only: wp, finite
-  use hm_status
+  use hm_status, only: HM_OK, HM_ERR_NPROPS, HM_ERR_BAD_MODEL, HM_ERR_BAD_PARAMETER, HM_ERR_NSTATV, &
+                       HM_ERR_NONFINITE_STRAIN, HM_ERR_INCREMENT_TOO_LARGE, HM_ERR_STATE
   use hm_substep, only: MAX_SUB, SUB_SLACK
   use hm_text, only: num
   implicit none
@@ -22,7 +23,9 @@ module hm_checks
   integer, parameter, public :: HM_MSG_LEN = 480     !! length of a kernel message
   integer, parameter, public :: RANGE_LEN = 160      !! length of a "range that works" text
   integer, parameter, public :: PROP_NAME_LEN = 12, PROP_UNIT_LEN = 16, PROP_DESC_LEN = 80
-  integer, parameter, public :: STATE_NAME_LEN = 12, STATE_UNIT_LEN = 16, STATE_DESC_LEN = 80
+  !> (the same lengths as PROPS': one table routine, table_row, serves both)
+  integer, parameter, public :: STATE_NAME_LEN = PROP_NAME_LEN, STATE_UNIT_LEN = PROP_UNIT_LEN, &
+                                STATE_DESC_LEN = PROP_DESC_LEN
   integer, parameter, public :: TITLE_LEN = 60       !! length of a model's title
 
   real(wp), parameter, public :: DE_SUB_MIN = 1.0e-7_wp      !! smallest DE_SUB accepted (not 0)
@@ -74,7 +77,9 @@ contains
     character(len=*), intent(in) :: names(:)        !! the table's names
     character(len=*), intent(in) :: units(:)        !! units
     character(len=*), intent(in) :: descs(:)        !! meanings
-    character(len=*), intent(out) :: name, unit, desc  !! row i
+    character(len=PROP_NAME_LEN), intent(out) :: name  !! row i: name
+    character(len=PROP_UNIT_LEN), intent(out) :: unit  !! unit
+    character(len=PROP_DESC_LEN), intent(out) :: desc  !! meaning
     name = ''
     unit = ''
     desc = ''
@@ -203,6 +208,8 @@ contains
     case (HM_ERR_BAD_PARAMETER)
       info(1) = real(bad, wp)
       info(2) = props(bad)
+    case default
+      ! (no details)
     end select
   end function params_info
   !> PROPS(i), or 0 when PROPS is shorter.

@@ -8,7 +8,7 @@
 !> NAME_model.f90 defining the type and these procedures; one line in hm_material's registry.
 module hm_contract
   use hm_kinds, only: wp
-  use hm_status
+  use hm_status, only: HM_ERR_NPROPS, HM_ERR_BAD_PARAMETER, HM_ERR_NSTATV, HM_ERR_NTENS
   use hm_text, only: num
   use hm_checks, only: HM_MSG_LEN, TITLE_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, &
                        STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN, RANGE_LEN, common_message, &
@@ -50,12 +50,14 @@ module hm_contract
     !> Id, title and sizes of the model.
     pure function info_i() result(mi)
       import :: model_info
+      implicit none
       type(model_info) :: mi
     end function info_i
 
     !> Name, unit and meaning of PROPS(i) ('' out of range).
     pure subroutine prop_info_i(i, name, unit, desc)
       import :: PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN
+      implicit none
       integer, intent(in) :: i                              !! PROPS index
       character(len=PROP_NAME_LEN), intent(out) :: name     !! name
       character(len=PROP_UNIT_LEN), intent(out) :: unit     !! unit
@@ -65,6 +67,7 @@ module hm_contract
     !> Validate PROPS; the STATEV layout they imply (NSTATV, directions, cohorts).
     pure subroutine check_props_i(props, nstatv, ndir, ncoh, status, info)
       import :: wp
+      implicit none
       real(wp), intent(in) :: props(:)   !! PROPS
       integer, intent(out) :: nstatv     !! state variables needed (0 if invalid)
       integer, intent(out) :: ndir       !! directions of the state (0: none)
@@ -76,6 +79,7 @@ module hm_contract
     !> Name, unit and meaning of STATEV(i) of a state with ndir directions, ncoh cohorts.
     pure subroutine state_info_i(i, ndir, ncoh, name, unit, desc)
       import :: STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN
+      implicit none
       integer, intent(in) :: i, ndir, ncoh                   !! index, layout (check_props)
       character(len=STATE_NAME_LEN), intent(out) :: name     !! name
       character(len=STATE_UNIT_LEN), intent(out) :: unit     !! unit
@@ -87,6 +91,7 @@ module hm_contract
     !> `sig` and `statev` are left as they came in and `ddsdde` is zero.
     pure subroutine update_i(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
       import :: wp
+      implicit none
       real(wp), intent(in) :: props(:)         !! PROPS
       real(wp), intent(inout) :: statev(:)     !! STATEV
       real(wp), intent(inout) :: sig(6)        !! stress, compression positive
@@ -101,6 +106,7 @@ module hm_contract
     !> A message a user can act on, for a status code of this model and its details.
     function message_i(status, info, props) result(msg)
       import :: wp, HM_MSG_LEN
+      implicit none
       integer, intent(in) :: status      !! HM_* code
       real(wp), intent(in) :: info(4)    !! details returned with it
       real(wp), intent(in) :: props(:)   !! PROPS of the call
@@ -110,6 +116,7 @@ module hm_contract
     !> The range of values that works for PROPS(i), for the message of a refusal.
     function prop_range_i(i, props) result(txt)
       import :: wp, RANGE_LEN
+      implicit none
       integer, intent(in) :: i           !! PROPS index
       real(wp), intent(in) :: props(:)   !! PROPS of the call (a bound may depend on another)
       character(len=RANGE_LEN) :: txt

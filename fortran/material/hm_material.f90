@@ -5,7 +5,7 @@
 !> shear. The sign change to the FE convention happens in abi/hm_umat only.
 module hm_material
   use hm_kinds, only: wp, finite
-  use hm_status
+  use hm_status, only: HM_OK, HM_ERR_NPROPS, HM_ERR_BAD_MODEL, HM_ERR_NSTATV, HM_ERR_STATE
   use hm_text, only: num
   use hm_checks, only: HM_MSG_LEN, TITLE_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, &
                        STATE_NAME_LEN, STATE_UNIT_LEN, STATE_DESC_LEN, common_message, &
@@ -35,6 +35,8 @@ contains
     case (0); allocate (elas_material :: m)      ! models/elastic: isotropic linear elasticity
     case (1); allocate (hmod_material :: m)     ! models/hmodel: H-microdirectional (2D)
     case (2); allocate (mdir_material :: m)     ! models/microdir: microdirectional (3D)
+    case default
+      ! no model with this id: m stays unallocated
     end select
   end subroutine model_for
 

@@ -17,7 +17,8 @@
 !> exact for any increment, the bound only keeps the contract's "small strain" meaning.
 module elas_model
   use hm_kinds, only: wp, finite
-  use hm_status
+  use hm_status, only: HM_OK, HM_ERR_BAD_PARAMETER, HM_ERR_INITIAL_STRESS, HM_ERR_NO_CONVERGENCE, &
+                       HM_ERR_STATE
   use hm_text, only: num
   use hm_tensor, only: strain_emax
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &

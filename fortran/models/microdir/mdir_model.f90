@@ -5,7 +5,8 @@
 !> shear.
 module mdir_model
   use hm_kinds, only: wp, finite
-  use hm_status
+  use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
+                       HM_ERR_INITIAL_STRESS, HM_ERR_STATE
   use hm_text, only: num
   use hm_tensor, only: strain_emax
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
