@@ -2,7 +2,7 @@
 !> split into. One rule for all models: the largest principal magnitude of the increment divided
 !> by DE_SUB, rounded up, at least 1. A relative slack of 1e-9 keeps an increment of exactly
 !> DE_SUB in one sub-increment despite round-off in its magnitude. The count never exceeds
-!> MAX_SUB: PROPS validation (hm_props) refuses DE_SUB below DE_MAX/MAX_SUB, and increments
+!> MAX_SUB: PROPS validation (hm_checks:substeps_ok) refuses DE_SUB below DE_MAX/MAX_SUB, and increments
 !> above DE_MAX are refused before any update, so the clamp below never changes a count.
 module hm_substep
   use hm_kinds, only: wp

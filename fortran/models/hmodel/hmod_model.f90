@@ -93,8 +93,8 @@ contains
 
   !> One update of the H-microdirectional model (MODEL = 1), 2D plane strain (hm_contract).
   pure subroutine hmod_update(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
-    real(wp), intent(in) :: props(:)         !! PROPS (see hm_props)
-    real(wp), intent(inout) :: statev(:)     !! STATEV (see hm_state)
+    real(wp), intent(in) :: props(:)         !! PROPS (see hmod_props)
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see hmod_state)
     real(wp), intent(inout) :: sig(6)        !! stress, compression positive
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(out) :: ddsdde(6, 6)    !! consistent tangent d sig / d deps

@@ -178,7 +178,7 @@ contains
   pure subroutine hmodel_update(par, deps, statev, sig, ddsdde, status, info)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
-    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hm_state)
+    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
@@ -418,7 +418,7 @@ contains
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
-    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hm_state)
+    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE

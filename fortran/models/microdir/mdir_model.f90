@@ -86,8 +86,8 @@ contains
   !> One update of the microdirectional model (MODEL = 2), 3D: all six components are used
   !> (hm_contract).
   pure subroutine mdir_update(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
-    real(wp), intent(in) :: props(:)         !! PROPS (see hm_props)
-    real(wp), intent(inout) :: statev(:)     !! STATEV (see hm_state)
+    real(wp), intent(in) :: props(:)         !! PROPS (see mdir_props)
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see mdir_state)
     real(wp), intent(inout) :: sig(6)        !! stress, compression positive
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(out) :: ddsdde(6, 6)    !! consistent tangent d sig / d deps

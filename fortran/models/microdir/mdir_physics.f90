@@ -215,7 +215,7 @@ contains
   pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info)
     type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
-    real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
+    real(wp), intent(inout) :: statev(:)     !! state (see mdir_state)
     real(wp), intent(out) :: sig(6)          !! new stress, compression positive
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK (HM_ERR_NO_CONVERGENCE: no memory)
