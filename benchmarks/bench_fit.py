@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import hmicro
-from hmicro.executors import ProcessExecutor, SerialExecutor
+from hmicro.lab.executors import ProcessExecutor, SerialExecutor
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -58,7 +58,7 @@ def best(fn, repeats):
 
 
 def bench_fit(repeats, dask_client):
-    from hmicro.cli_fit import load_fit_spec
+    from hmicro.cli.fit import load_fit_spec
     spec = load_fit_spec(ROOT / "examples" / "fit_drained.toml")
     print("## Fit: 3 drained biaxial tests (61 points each), 4 free parameters, NDIR 36")
     print()

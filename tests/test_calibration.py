@@ -220,7 +220,7 @@ def test_cli_fit_writes_material_report_figure_and_csv(tmp_path, capsys):
     spec = tmp_path / "run.toml"
     spec.write_text((out / "material.toml").read_text() + '[initial]\np0 = 100e3\n[test]\n'
                     'name = "drained_biaxial"\naxial_strain = 0.06\nsteps = 60\n')
-    from hmicro.spec import run_spec
+    from hmicro.io.spec import run_spec
     res, _ = run_spec(spec)
     sim = hmicro.read_lab_test(out / "db100.csv")
     np.testing.assert_allclose(res.q, sim["q"], rtol=1e-6, atol=1.0)
@@ -249,7 +249,7 @@ def test_cli_fit_user_mistakes_are_one_line(tmp_path, capsys):
     assert main(["fit", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "db999.csv" in err and "cannot read" in err
-    from hmicro.cli_fit import load_sweep_spec
+    from hmicro.cli.fit import load_sweep_spec
     sw = load_sweep_spec(ROOT / "examples" / "sweep_biaxial.toml")
     assert sw["test"] == "drained_biaxial" and sw["params"]["phi_g"] == [15.0, 20.0, 25.0, 30.0]
     bad = tmp_path / "s.toml"
@@ -274,7 +274,7 @@ def test_every_test_kind_is_simulated_at_the_data_points(kind, model, kw):
     increment per data interval); with uneven data (points dropped) the simulation is
     interpolated at the data's own values of the loading variable, within 1 % of the
     stress scale."""
-    from hmicro.calibration import simulate_test
+    from hmicro.calibration.fitting import simulate_test
     mat = (hmicro.HModel(**START) if model == "h"
            else hmicro.MicroDirectional.paper_table1(ndir=13))
     r = getattr(hmicro.lab, kind)(mat, p0=200e3, steps=40, **kw)
@@ -293,7 +293,7 @@ def test_every_test_kind_is_simulated_at_the_data_points(kind, model, kw):
     for q in ("q", "sigma1"):
         np.testing.assert_allclose(s2[q], uneven[q], atol=0.01*np.max(np.abs(r["sigma1"])))
     if kind.startswith("undrained"):
-        from hmicro.calibration import _model_series, _make_spec
+        from hmicro.calibration.fitting import _model_series, _make_spec
         spec = _make_spec(lt, {}, ["pore_pressure"], None, {}, mat)
         lat = "sigma3" if kind.endswith("triaxial") else "sigma2"
         np.testing.assert_array_equal(_model_series(r, "pore_pressure", spec), 200e3 - r[lat])

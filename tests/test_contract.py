@@ -142,7 +142,7 @@ def test_corrupt_hmodel_state_is_refused(label):
                                                    p.material.props, 3, 1)
     with pytest.raises(hmicro.StateError, match=r"STATEV is corrupt: STATEV\(\d+\) = \w+ = |"
                                                 r"STATEV does not hold"):
-        hmicro._kernelapi.check(status, info, p.material.props)
+        hmicro.kernel.api.check(status, info, p.material.props)
 
 
 @pytest.mark.parametrize("label", ["negative_OMEGA", "nan_GN", "zeroed_axis", "eps_inf"])
@@ -227,6 +227,6 @@ def test_sub_increment_count_is_honoured():
 def test_messages_never_print_asterisks(status, info, props):
     """Whatever the numbers, no message has Fortran's overflow asterisks or non-printable
     bytes."""
-    msg = hmicro._kernelapi.message(status, np.array(info, dtype=float), props)
+    msg = hmicro.kernel.api.message(status, np.array(info, dtype=float), props)
     assert "**" not in msg
     assert msg.isprintable() and msg.strip()

@@ -167,7 +167,7 @@ def test_csv_and_npz_round_trip(drained, tmp_path):
 
 def test_toml_spec_equals_python_api(tmp_path):
     """A TOML spec and the Python call give identical results."""
-    from hmicro.spec import run_spec
+    from hmicro.io.spec import run_spec
     spec = tmp_path / "t.toml"
     spec.write_text('[material]\npreset = "paper_table2"\nndir = 36\n[initial]\np0 = 200e3\n'
                     '[test]\nname = "drained_biaxial"\naxial_strain = 0.01\nsteps = 50\n'
@@ -187,7 +187,7 @@ def test_toml_spec_equals_python_api(tmp_path):
 def test_example_spec_runs(tmp_path):
     """examples/*.toml load (they are part of the documentation)."""
     from pathlib import Path
-    from hmicro.spec import load_spec
+    from hmicro.io.spec import load_spec
     ex = Path(__file__).resolve().parents[1] / "examples"
     for f in sorted(ex.glob("*.toml")):
         if f.stem.startswith(("fit_", "sweep_")):
@@ -233,7 +233,7 @@ def test_toml_spec_for_the_3d_model_equals_python_api(tmp_path):
     """A spec with model = "microdirectional" gives the drained triaxial test of the Python API
     exactly, and examples/drained_triaxial.toml names a valid 3D test."""
     from pathlib import Path
-    from hmicro.spec import load_spec, run_spec
+    from hmicro.io.spec import load_spec, run_spec
     spec = tmp_path / "t3.toml"
     spec.write_text('[material]\nmodel = "microdirectional"\npreset = "paper_table1"\n'
                     'ndir = 43\n[initial]\np0 = 109e3\n[test]\nname = "drained_triaxial"\n'

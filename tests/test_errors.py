@@ -44,7 +44,7 @@ def test_too_few_state_variables():
                                                    np.zeros(4), m.props, 3, 1)
     with pytest.raises(hmicro.ConfigurationError, match=r"NSTATV = 456, the model needs 457 "
                                                         r"for NDIR = 90"):
-        hmicro._kernelapi.check(status, info, m.props)
+        hmicro.kernel.api.check(status, info, m.props)
     assert np.array_equal(s, stress) and np.all(np.isfinite(dd))
 
 
@@ -68,7 +68,7 @@ def test_unsupported_ntens(ntens, ndi, nshr):
     _, _, status, info = _kernel.hm_update(stress, np.zeros(m.nstatv), np.zeros(ntens), m.props,
                                            ndi, nshr)
     with pytest.raises(hmicro.ConfigurationError, match=f"NTENS = {ntens}, NDI = {ndi}"):
-        hmicro._kernelapi.check(status, info, m.props)
+        hmicro.kernel.api.check(status, info, m.props)
 
 
 def test_unknown_model_and_too_few_props():
@@ -78,7 +78,7 @@ def test_unknown_model_and_too_few_props():
         _, _, status, info = _kernel.hm_update(np.full(4, -1.0), np.zeros(500), np.zeros(4),
                                                np.ascontiguousarray(bad), 3, 1)
         with pytest.raises(hmicro.ConfigurationError, match=match):
-            hmicro._kernelapi.check(status, info, bad)
+            hmicro.kernel.api.check(status, info, bad)
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
@@ -154,9 +154,9 @@ def test_state_from_another_configuration_is_refused():
     sv = np.r_[p.statev, np.zeros(10)]
     _, _, status, info = _kernel.hm_update(p.stress.copy(), sv, np.zeros(4), mat(ndir=92).props, 3, 1)
     with pytest.raises(hmicro.StateError, match="built for NDIR = 90 but PROPS has NDIR = 92"):
-        hmicro._kernelapi.check(status, info, mat().props)
+        hmicro.kernel.api.check(status, info, mat().props)
     sv = p.statev.copy()
     sv[20] = np.nan
     _, _, status, info = _kernel.hm_update(p.stress.copy(), sv, np.zeros(4), p.material.props, 3, 1)
     with pytest.raises(hmicro.StateError, match="corrupt"):
-        hmicro._kernelapi.check(status, info, mat().props)
+        hmicro.kernel.api.check(status, info, mat().props)

@@ -11,15 +11,17 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.projections.polar import PolarAxes  # noqa: E402
 
 import hmicro  # noqa: E402
-from hmicro import lab, paper, plotting  # noqa: E402
+from hmicro import lab, paper  # noqa: E402
+from hmicro.analysis.plot import plot_result  # noqa: E402
+from hmicro.paper import figures as paper_figures  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def figures(tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
     figs = []
-    files = plotting.paper_figures(paper.compute(quick=True), out, figs)
-    files += plotting.section2_figures(paper.compute_section2(quick=True), out, figs)
+    files = paper_figures.paper_figures(paper.compute(quick=True), out, figs)
+    files += paper_figures.section2_figures(paper.compute_section2(quick=True), out, figs)
     assert len(files) == len(figs)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     for f in figs:
@@ -125,18 +127,18 @@ def test_plot_result_follows_the_stress_unit(tmp_path):
     the triaxial p and q."""
     mat = hmicro.HModel.paper_table2(ndir=36)
     r = lab.drained_biaxial(mat, p0=200e3, axial_strain=0.01, steps=20)
-    fig = plotting.plot_result(r, tmp_path / "pa.png")
+    fig = plot_result(r, tmp_path / "pa.png")
     ax = fig.axes[0]
     assert ax.get_ylabel() == "q = s1 - s2 (kPa)"
     np.testing.assert_allclose(ax.get_lines()[0].get_ydata(), r.q/1e3)
     kmat = hmicro.HModel(kn=1e3, kt=5e2, phi_g=20.0, alpha0=42.8, rg=1e-3, ndir=36)
     rk = lab.drained_biaxial(kmat, p0=200.0, axial_strain=0.01, steps=20)
-    fig = plotting.plot_result(rk, tmp_path / "kpa.png", stress_unit="kPa")
+    fig = plot_result(rk, tmp_path / "kpa.png", stress_unit="kPa")
     np.testing.assert_allclose(fig.axes[0].get_lines()[0].get_ydata(), rk.q)
     assert fig.axes[0].get_ylabel().endswith("(kPa)") and fig.axes[2].get_xlabel().endswith(
         "(kPa)")
     m3 = hmicro.MicroDirectional.paper_table1(ndir=43)
     r3 = lab.drained_triaxial(m3, 109e3, 0.01, 20)
-    fig = plotting.plot_result(r3, tmp_path / "tri.png")
+    fig = plot_result(r3, tmp_path / "tri.png")
     assert fig.axes[0].get_ylabel() == "q = s1 - s3 (kPa)"
     assert fig.axes[2].get_xlabel() == "p = (s1 + 2 s3)/3 (kPa)"

@@ -12,7 +12,7 @@ import pytest
 
 import hmicro
 from hmicro import _kernel
-from hmicro import _kernelapi as K
+from hmicro.kernel import api as K
 from hmicro import lab
 from umat_ctypes import call_umat
 

@@ -78,8 +78,8 @@ def test_fig15_liquefaction_and_d2w(pr):
 
 def test_reproduce_writes_figures_and_table(tmp_path, pr, monkeypatch):
     """hmicro paper: the PNG figures and the markdown table with paper and hmicro columns."""
-    from hmicro import plotting
-    files = plotting.paper_figures(pr, tmp_path)
+    from hmicro.paper import figures
+    files = figures.paper_figures(pr, tmp_path)
     for name in ("fig08_void_ratio", "fig09_10_drained_compression", "fig11_opening_angle",
                  "fig12_13_compression_extension", "fig14_stress_ratio", "fig15_proportional",
                  "fig15_second_order_work"):

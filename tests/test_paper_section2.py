@@ -4,7 +4,8 @@ the paper reports for a large cone is a documented difference
 (docs/microdir.md#undrained-liquefaction, docs/paper.md note j)."""
 import pytest
 
-from hmicro import paper, plotting
+from hmicro import paper
+from hmicro.paper import figures
 
 P0 = 109e3
 
@@ -84,7 +85,7 @@ def test_section2_table_and_figures(s2, tmp_path):
     assert "liquefaction" in md and "54.7 deg" in md and "Eq. 8" in md
     rows = [l for l in md.splitlines() if l.startswith("| ") and not l.startswith("| figure")]
     assert all(l.count("|") == 6 for l in rows), "a cell contains a '|'"
-    files = plotting.section2_figures(s2, tmp_path)
+    files = figures.section2_figures(s2, tmp_path)
     assert len(files) == 4
     for f in files:
         assert f.stat().st_size > 10_000

@@ -116,7 +116,7 @@ def principal_tension(stress, ntens):
 
 
 def check_message(status, info, props):
-    msg = hmicro._kernelapi.message(status, info, props)
+    msg = hmicro.kernel.api.message(status, info, props)
     assert "**" not in msg and msg.isprintable() and msg.strip() and "\n" not in msg, msg
 
 
@@ -175,7 +175,7 @@ def drive(props, ntens, incs, stress0=None):
             assert np.array_equal(s.view(np.uint64), s_in.view(np.uint64)), "stress changed"
             assert np.array_equal(stv.view(np.uint64), st_in.view(np.uint64)), "state changed"
             check_message(status, info, props)
-            name, recoverable = hmicro._kernelapi.status_info(status)
+            name, recoverable = hmicro.kernel.api.status_info(status)
             if recoverable and np.all(np.isfinite(d)) and cut < 6:
                 queue[:0] = [(d/2, cut + 1), (d/2, cut + 1)]
                 continue

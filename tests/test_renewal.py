@@ -5,7 +5,7 @@ import pytest
 
 import hmicro
 from hmicro import _kernel, lab
-from hmicro import _kernelapi as K
+from hmicro.kernel import api as K
 from test_invariance import rot_voigt_strain, rot_voigt_stress
 from test_tangent import assert_tangent
 

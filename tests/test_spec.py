@@ -9,7 +9,7 @@ import pytest
 
 import hmicro
 from hmicro import SpecError
-from hmicro.spec import load_spec, run_spec
+from hmicro.io.spec import load_spec, run_spec
 
 HEAD = '[material]\npreset = "paper_table2"\nndir = 36\n'
 TEST = '[test]\nname = "drained_biaxial"\naxial_strain = 0.01\nsteps = 20\n'
@@ -66,7 +66,7 @@ def test_whole_float_counts_are_accepted(tmp_path):
 
 def test_every_lab_test_has_a_schema(tmp_path):
     """The [test] schema follows the lab functions' signatures (no hand-kept list)."""
-    from hmicro.spec import _TESTS, _test_schema
+    from hmicro.io.spec import _TESTS, _test_schema
     import inspect
     for name, f in _TESTS.items():
         keys = set(_test_schema(name)) - {"name"}

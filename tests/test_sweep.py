@@ -9,7 +9,7 @@ import pytest
 
 import hmicro
 from hmicro import lab
-from hmicro.executors import SerialExecutor, get_executor
+from hmicro.lab.executors import SerialExecutor, get_executor
 
 P0 = 200e3
 KW = dict(p0=P0, axial_strain=0.05, steps=100)

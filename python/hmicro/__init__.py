@@ -24,17 +24,16 @@ import sys
 from importlib.metadata import PackageNotFoundError, version as _version
 from pathlib import Path
 
-from . import _kernel
+from . import kernel
 from ._errors import (ConfigurationError, IncrementError, InitialStateError, KernelError,
                       OptionError, SpecError, StateError, UnitWarning)
-from .materials import HModel, MicroDirectional
-from .point import MaterialPoint
-from .driver import Driver, DriverError, Step, run
-from .results import Result
-from . import lab, stability
-from .labdata import LabDataError, LabTest, read_lab_test
+from .materials import HModel, Material, MicroDirectional
+from .driver import Driver, DriverError, MaterialPoint, Result, Step, run
+from . import lab
+from .analysis import stability
+from .io.labdata import LabDataError, LabTest, read_lab_test
 from .calibration import Fit, FitError, fit
-from .sweep import SweepTable, sweep
+from .lab.sweep import SweepTable, sweep
 
 try:
     #: The installed package's version; its one source is ``project(version: ...)`` in meson.build.
@@ -45,6 +44,7 @@ except PackageNotFoundError:   # not installed (a source tree on sys.path)
 __all__ = [
     "HModel",
     "MicroDirectional",
+    "Material",
     "MaterialPoint",
     "Step",
     "Driver",
@@ -86,7 +86,7 @@ def _search_dirs() -> list[Path]:
     # Installed: everything in site-packages/hmicro/. Editable (meson-python): __file__ is in
     # the source tree while _kernel and the shared library are in the build directory.
     seen: list[Path] = []
-    for d in (Path(__file__).resolve().parent, Path(_kernel.__file__).resolve().parent):
+    for d in (Path(__file__).resolve().parent, kernel.api.extension_dir()):
         if d not in seen:
             seen.append(d)
     return seen

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _kernel
+from ..kernel import api as K
 
 __all__ = ["second_order_work", "tangent_spectrum", "conjugate_stress", "limit_state",
            "response_envelope", "negative_cone"]
@@ -93,7 +93,7 @@ def response_envelope(point, magnitude: float = 1e-5, ndirs: int = 72,
     normalised second-order work ``d2w`` = ``dsigma.deps/(|dsigma||deps|)`` and ``d2w_unit`` =
     ``dsigma.deps/|deps|^2`` (stress unit).
     """
-    if getattr(point, "ntens", 4) != 4:
+    if point.ntens != 4:
         raise ValueError("response_envelope probes the plane of the 2D model (NTENS = 4); "
                          "it is not defined for a 3D material point")
     if beta is None:
@@ -112,7 +112,7 @@ def response_envelope(point, magnitude: float = 1e-5, ndirs: int = 72,
         d[list(_INPLANE)] = -deps_soil[k]              # to the UMAT convention
         s = s0.copy()
         v = v0.copy()
-        _dd, _n, status, _info = _kernel.hm_update(s, v, d, props, 3, 1)
+        _dd, _n, status, _info = K.update(s, v, d, props, 3, 1)
         if status != 0:
             dsig[k] = np.nan
             continue

@@ -6,7 +6,7 @@ import sys
 
 
 def _calculix(args) -> int:
-    from . import calculix as C
+    from ..fe import calculix as C
     if args.action == "build":
         try:
             exe = C.build(source=args.source, output=args.output, jobs=args.jobs,
@@ -33,9 +33,9 @@ def _calculix(args) -> int:
 
 
 def _layout(args) -> int:
-    from . import layout as L
+    from ..fe import layout as L
     from .._errors import KernelError
-    from ..cli import UsageError
+    from ._common import UsageError
     from ..materials import HModel
     try:
         mat = HModel.paper_table2(ndir=args.ndir)
@@ -47,7 +47,7 @@ def _layout(args) -> int:
         print(L.deck_snippet(mat))
         print("```")
     else:
-        for i, n, u, d, v in L.props_table(mat):
+        for i, n, u, d, _v in L.props_table(mat):
             print(f"PROPS({i:2d}) {n:8s} {u:14s} {d}")
         for i, n, m in L.statev_table(args.ndir):
             print(f"STATEV({i}) {n} {m}")
@@ -70,5 +70,5 @@ def add_fe_commands(sub) -> None:
     lay.add_argument("--markdown", action="store_true", help="Markdown tables (for the docs)")
     lay.add_argument("--ndir", type=int, default=90, help="hexagon directions, 4 to 720")
     lay.set_defaults(func=_layout)
-    from .kratos import add_command as add_kratos     # hmicro kratos ...
+    from ..fe.kratos import add_command as add_kratos     # hmicro kratos ...
     add_kratos(sub)

@@ -41,10 +41,11 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from ._errors import SpecError
-from .calibration import FitError, fit
-from .labdata import parse_quantity, read_lab_test
-from .sweep import sweep
+from .._errors import SpecError
+from ..calibration import FitError, fit
+from ..io.labdata import parse_quantity, read_lab_test
+from ..lab.sweep import sweep
+from ._common import _out_dir
 
 __all__ = ["load_fit_spec", "load_sweep_spec", "add_commands", "cmd_fit", "cmd_sweep"]
 
@@ -94,7 +95,7 @@ def _load(path: Path) -> dict:
 
 def _check(path, table, tab, schema, label=None) -> dict:
     """hmicro.spec's table check, with this module's own kinds handled here."""
-    from .spec import _table
+    from ..io.spec import _table
     own = {k: v for k, v in schema.items() if v[0] in ("string list", "p0")}
     # own kinds are checked below; in the schema given to _table they only name the key
     plain = {k: (("string", False, v[2]) if k in own else v) for k, v in schema.items()}
@@ -120,7 +121,7 @@ def _check(path, table, tab, schema, label=None) -> dict:
 
 
 def _unknown_top(path, doc, schema):
-    from .spec import _table
+    from ..io.spec import _table
     if "data" in schema and "data" in doc and not (
             isinstance(doc["data"], list) and all(isinstance(d, dict) for d in doc["data"])):
         raise SpecError(path, "", "data", "write the test files as [[data]] tables",
@@ -130,7 +131,7 @@ def _unknown_top(path, doc, schema):
 
 def load_fit_spec(path) -> dict:
     """Parse and check a fit spec: material, tests (LabTest), fit keyword arguments."""
-    from .spec import SCHEMA, _material
+    from ..io.spec import SCHEMA, _material
     path = Path(path)
     doc = _load(path)
     _unknown_top(path, doc, FIT_SCHEMA[""])
@@ -164,7 +165,7 @@ def load_fit_spec(path) -> dict:
 def load_sweep_spec(path) -> dict:
     """Parse and check a sweep spec: material, test name and arguments, grid or points,
     batch."""
-    from .spec import SCHEMA, _TESTS, _material, _near, _test_schema
+    from ..io.spec import SCHEMA, _TESTS, _material, _near, _test_schema
     path = Path(path)
     doc = _load(path)
     _unknown_top(path, doc, SWEEP_SCHEMA[""])
@@ -214,7 +215,6 @@ def _executor(args):
 
 
 def cmd_fit(args) -> int:
-    from .cli import _out_dir
     spec = load_fit_spec(args.spec)
     out = _out_dir(args.out)
     try:
@@ -237,7 +237,6 @@ def cmd_fit(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from .cli import _out_dir
     spec = load_sweep_spec(args.spec)
     out = _out_dir(args.out)
     table = sweep(spec["material"], spec["test"], params=spec["params"],

@@ -18,19 +18,13 @@ from __future__ import annotations
 import argparse
 import sys
 import warnings
-from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
+from ._common import EXIT_USAGE, UsageError, _out_dir
+
 __all__ = ["main", "COMMANDS", "UsageError"]
-
-#: exit status of a user mistake (argparse's convention)
-EXIT_USAGE = 2
-
-
-class UsageError(Exception):
-    """A user mistake found by a command; printed as one line, exit status 2."""
-
 
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (``hmicro: error: ...``, status 2)."""
@@ -42,31 +36,17 @@ class _Parser(argparse.ArgumentParser):
 
 def _material_error(exc, options: dict) -> UsageError:
     """A kernel error on a material built from command-line options, naming the option."""
-    from .spec import _kernel_key
+    from ..io.spec import _kernel_key
     key = _kernel_key(str(exc))
     opt = options.get(key)
     return UsageError(f"{opt}: {exc}" if opt else str(exc))
 
 
-def _out_dir(path: str, option: str = "--out") -> Path:
-    out = Path(path)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{option} {path}: cannot create the folder: {exc.strerror}; give a "
-                         "writable folder") from exc
-    import os
-    if not os.access(out, os.W_OK):
-        raise UsageError(f"{option} {path}: the folder is not writable; give a writable "
-                         "folder")
-    return out
-
-
 # ---------------------------------------------------------------- commands --
 def cmd_biaxial(args) -> int:
-    from . import lab
-    from ._errors import KernelError, OptionError
-    from .materials import HModel
+    from .. import lab
+    from .._errors import KernelError, OptionError
+    from ..materials import HModel
     try:
         mat = HModel.paper_table2(rg=args.rg, ndir=args.ndir)
     except KernelError as exc:
@@ -88,7 +68,7 @@ def cmd_biaxial(args) -> int:
     written = [csv_path]
     png = out / "drained_biaxial.png"
     try:
-        from .plotting import plot_result
+        from ..analysis.plot import plot_result
         plot_result(res, png, title=f"drained biaxial compression, p0 = {args.p0/1e3:g} kPa "
                                     "(paper Figs 9 and 10)")
         written.append(png)
@@ -105,7 +85,7 @@ def cmd_biaxial(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from .spec import run_spec
+    from ..io.spec import run_spec
     res, spec = run_spec(args.spec, progress=args.progress or None)
     print(f"{spec['description']}: {len(res)} records")
     if "q" in res.names and len(res) > 1:
@@ -118,10 +98,10 @@ def cmd_run(args) -> int:
 
 
 def cmd_paper(args) -> int:
-    from .paper import reproduce
+    from ..paper import reproduce
     out = _out_dir(args.out)
     if args.beyond:
-        from .paper import beyond
+        from ..paper import beyond
         print(beyond(out))
         print(f"wrote beyond_drained.png, beyond_undrained.png and beyond_results.md in {out}")
         return 0
@@ -162,12 +142,12 @@ def _add_paper(sub) -> None:
 
 
 def _add_fe(sub) -> None:
-    from .fe.cli import add_fe_commands      # calculix build, layout
+    from .fe import add_fe_commands          # calculix build, layout, kratos
     add_fe_commands(sub)
 
 
 def _add_fit(sub) -> None:
-    from .cli_fit import add_commands            # fit, sweep
+    from .fit import add_commands            # fit, sweep
     add_commands(sub)
 
 
@@ -215,11 +195,11 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"hmicro: warning: {_one_line(message)}", file=sys.stderr)
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (0, or 2 for a user mistake)."""
-    from ._errors import KernelError, OptionError, SpecError, UnitWarning
-    from .driver import DriverError
-    from .fe.calculix import CalculixError
+    from .._errors import KernelError, OptionError, SpecError, UnitWarning
+    from ..driver import DriverError
+    from ..fe.calculix import CalculixError
     args = _parser().parse_args(argv)
     debug = getattr(args, "debug", False)
     user_errors = (SpecError, OptionError, KernelError, DriverError, CalculixError, UsageError,

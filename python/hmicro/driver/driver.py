@@ -42,32 +42,25 @@ and records the results.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
-from typing import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from . import _kernel
-from . import _kernelapi as K
-from . import _options as _opt
-from ._errors import KernelError, OptionError
-from ._progress import Progress
+from .. import _options as _opt
+from .._errors import KernelError, OptionError
+from .._progress import Progress
+from ..kernel import api as K
+from ..materials.base import Material
 from .point import MaterialPoint
+from .results import Result, recorded_state
+from .step import COMPONENTS, COMPONENTS_3D, LAYOUTS, Step
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
 
 __all__ = ["Step", "Driver", "DriverError", "run", "COMPONENTS", "COMPONENTS_3D"]
-
-#: In-plane components addressed by a 2D step, and their positions in the NTENS = 4 Voigt vector.
-COMPONENTS = ("11", "22", "12")
-_VOIGT = (0, 1, 3)
-_NTENS, _NDI, _NSHR = 4, 3, 1
-#: point-driver status codes of the kernel (fortran/hm_pointdriver.f90)
-_DRV_NO_CONVERGENCE, _DRV_SINGULAR = 101, 102
-#: Components addressed by a 3D step (NTENS = 6 Voigt order, positions 0 ... 5).
-COMPONENTS_3D = ("11", "22", "33", "12", "13", "23")
-_VOIGT_3D = (0, 1, 2, 3, 4, 5)
-#: layout by number of step components: (component names, Voigt positions, NTENS, NDI, NSHR)
-_LAYOUTS = {3: (COMPONENTS, _VOIGT, 4, 3, 1), 6: (COMPONENTS_3D, _VOIGT_3D, 6, 3, 3)}
 
 
 class DriverError(RuntimeError):
@@ -99,122 +92,6 @@ class DriverError(RuntimeError):
         self.increment = increment
         self.reason = reason
         self.cause = cause
-
-
-@dataclass
-class Step:
-    """One loading step under mixed control.
-
-    Parameters
-    ----------
-    control : str
-        One letter per component: ``'E'`` strain, ``'S'`` stress, ``'F'`` free (fixed by a
-        constraint). Three letters for a 2D material (11, 22, 12), e.g. ``"ESE"`` a drained
-        biaxial step (axial strain, lateral stress, no shear strain); six for a 3D material
-        (11, 22, 33, 12, 13, 23), e.g. ``"ESSEEE"`` a drained triaxial step.
-    target : sequence of floats, one per component
-        End-of-step values, compression positive: strain (-) for 'E', stress for 'S'; ignored
-        for 'F' (use 0). Default: all zero.
-    increments : int
-        Number of equal increments (recorded results: one row per increment).
-    isochoric : bool
-        Constraint deps_11 + deps_22 = 0 (2D, undrained; eps_33 = 0 always) or
-        deps_11 + deps_22 + deps_33 = 0 (3D).
-    proportional : float, optional
-        R of the constraint deps_22 = R deps_11.
-    constraints : sequence of (coefficients, value), optional
-        Further linear constraints c . (eps - eps_step_start) = value * fraction of the step,
-        c over the step's components (11, 22, 12 or 11, 22, 33, 12, 13, 23), engineering
-        shear.
-    relative : bool
-        Targets are changes from the start of the step instead of end values.
-    name : str
-        Label used in results and error messages.
-
-    Notes
-    -----
-    The number of 'F' components must equal the number of constraints.
-    """
-
-    control: str
-    target: Sequence[float] | None = None
-    increments: int = 100
-    isochoric: bool = False
-    proportional: float | None = None
-    constraints: Sequence = ()
-    relative: bool = False
-    name: str = ""
-    _C: np.ndarray = field(init=False, repr=False, compare=False)
-    _g: np.ndarray = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        self.control = str(self.control).upper()
-        if len(self.control) not in _LAYOUTS or any(c not in "ESF" for c in self.control):
-            raise ValueError(f"control must be 3 letters from 'E', 'S', 'F' for components "
-                             f"{COMPONENTS} (2D) or 6 for {COMPONENTS_3D} (3D), got "
-                             f"{self.control!r}")
-        nc = len(self.control)
-        names, voigt, ntens, _, _ = _LAYOUTS[nc]
-        if self.target is None:
-            self.target = (0.0,)*nc
-        tgt = [float(t) for t in self.target]
-        if len(tgt) != nc or not all(math.isfinite(t) for t in tgt):
-            raise ValueError(f"target must be {nc} finite numbers (components {names}), "
-                             f"got {self.target!r}")
-        self.target = tuple(tgt)
-        self.increments = _opt.whole("increments", self.increments, 1, _opt.MAX_INCREMENTS)
-        self.isochoric = _opt.flag("isochoric", self.isochoric)
-        self.relative = _opt.flag("relative", self.relative)
-        if self.proportional is not None:
-            self.proportional = _opt.real("proportional", self.proportional)
-        self.name = str(self.name)
-        rows, vals = [], []
-        if self.isochoric:
-            rows.append([1.0, 1.0] + [0.0]*(nc - 2) if nc == 3 else [1.0]*3 + [0.0]*3)
-            vals.append(0.0)
-        if self.proportional is not None:
-            rows.append([-float(self.proportional), 1.0] + [0.0]*(nc - 2))
-            vals.append(0.0)
-        for c, v in self.constraints:
-            c = [float(x) for x in c]
-            if len(c) != nc:
-                raise ValueError(f"constraint coefficients must have {nc} entries "
-                                 f"({', '.join(names)})")
-            rows.append(c)
-            vals.append(float(v))
-        nfree = self.control.count("F")
-        if nfree != len(rows):
-            raise ValueError(f"step {self.name!r}: {nfree} free ('F') component(s) but "
-                             f"{len(rows)} constraint(s); they must match")
-        C = np.zeros((len(rows), ntens))
-        for i, r in enumerate(rows):
-            C[i, list(voigt)] = r
-        self._C = C
-        self._g = np.asarray(vals, dtype=float)
-        if len(rows):
-            free = [voigt[i] for i, c in enumerate(self.control) if c == "F"]
-            if abs(np.linalg.det(C[:, free])) < 1e-12:
-                raise ValueError(f"step {self.name!r}: the constraints do not determine the "
-                                 f"free components {[names[voigt.index(f)] for f in free]}")
-
-    @property
-    def ntens(self) -> int:
-        """NTENS of the step's layout: 4 (2D, 3 components) or 6 (3D, 6 components)."""
-        return _LAYOUTS[len(self.control)][2]
-
-    def as_dict(self) -> dict:
-        """Plain description (for metadata and TOML)."""
-        d = {"name": self.name, "control": self.control, "target": list(self.target),
-             "increments": self.increments}
-        if self.isochoric:
-            d["isochoric"] = True
-        if self.proportional is not None:
-            d["proportional"] = float(self.proportional)
-        if self.constraints:
-            d["constraints"] = [[list(map(float, c)), float(v)] for c, v in self.constraints]
-        if self.relative:
-            d["relative"] = True
-        return d
 
 
 class Driver:
@@ -254,17 +131,18 @@ class Driver:
     otherwise).
     """
 
-    def __init__(self, material, p0: float | None = None, stress=None, tol: float = 1e-5,
-                 max_iter: int = 25, max_cutbacks: int = 10, progress: bool = False):
+    def __init__(self, material: Material, p0: float | None = None,
+                 stress: ArrayLike | None = None, tol: float = 1e-5, max_iter: int = 25,
+                 max_cutbacks: int = 10, progress: bool = False):
         self.tol = _opt.real("tol", tol, 0.0, 1.0, hi_open=True,
                              allowed="a number > 0 and < 1 (relative to the stress scale)")
         self.max_iter = _opt.whole("max_iter", max_iter, 1, _opt.MAX_ITER)
         self.max_cutbacks = _opt.whole("max_cutbacks", max_cutbacks, 0, _opt.MAX_CUTBACKS)
         self.progress = _opt.flag("progress", progress)
         self.material = material
-        self.three_d = not getattr(material, "two_dimensional", True)
+        self.three_d = material.ntens == 6
         nc = 6 if self.three_d else 3
-        self.components, self._voigt, self.ntens, self._ndi, self._nshr = _LAYOUTS[nc]
+        self.components, self._voigt, self.ntens, self._ndi, self._nshr = LAYOUTS[nc]
         if stress is not None:
             s = np.asarray(stress, dtype=float)
             if s.shape != (nc,):
@@ -282,18 +160,40 @@ class Driver:
         else:
             self.p0 = float(-0.5*(self.point.stress[0] + self.point.stress[1]))
         self._props = np.ascontiguousarray(material.props, dtype=np.float64)
-        self._rec = {}
+        # the STATEV entries recorded at every increment (void ratio or contact number,
+        # fractions sliding and open, ...), by name from the material's layout
+        self._head = material.layout.indices(recorded_state(material).values())
+        self._nhead = max(self._head, default=0) + 1    # the kernel returns STATEV(1:nhead)
 
     # --------------------------------------------------------------------- run --
-    def run(self, steps: Sequence[Step], fabric_at: Sequence[int] | str = (),
-            description: str = "") -> "Result":
+    def run(self, steps: Sequence[Step | Mapping], fabric_at: Sequence[int] | str = (),
+            description: str = "") -> Result:
         """Run the steps from the current state and return a :class:`~hmicro.Result`.
 
         ``fabric_at``: record indices (0 = initial state, then one per increment) at which the
         per-direction fabric is kept, or ``"all"``; the final state is always kept.
         """
-        from .results import Result
+        steps = self._checked_steps(steps)
+        nrec = 1 + sum(s.increments for s in steps)
+        rec = _Records(nrec, self.ntens, len(self._head), self._kept(fabric_at, nrec))
+        state = _State.of(self.point)
+        self._record(rec, 0, -1, state)
+        rec.keep_state(0, state.statev)
+        bar = Progress(nrec - 1, enabled=self.progress, label=description or "hmicro")
+        j = 0
+        for istep, step in enumerate(steps):
+            j = self._run_step(istep, step, state, rec, j, bar)
+        bar.close()
+        self.point.set_state(state.stress, state.statev, state.strain, np.array(state.ddf))
+        meta = {"steps": [s.as_dict() for s in steps], "tol": self.tol,
+                "max_iter": self.max_iter, "max_cutbacks": self.max_cutbacks,
+                "p0": self.p0, "description": description, "ntens": self.ntens}
+        return Result.from_records(self.material, rec.stress, rec.strain, rec.dd, rec.head,
+                                   rec.step, rec.iters, rec.cuts, rec.snaps, meta, rec.tol)
 
+    def _checked_steps(self, steps) -> list[Step]:
+        """The steps as :class:`Step` objects, each with this material's layout, and at most
+        MAX_INCREMENTS increments in all."""
         steps = [s if isinstance(s, Step) else Step(**s) for s in steps]
         for i, s in enumerate(steps):
             if s.ntens != self.ntens:
@@ -307,7 +207,11 @@ class Driver:
                               f"at most {_opt.MAX_INCREMENTS:,} increments in one run (all "
                               "steps together; split longer histories into several runs)",
                               f"{total:,} increments in {len(steps)} step(s) is too many")
-        nrec = 1 + total
+        return steps
+
+    @staticmethod
+    def _kept(fabric_at, nrec: int) -> set[int]:
+        """Record indices whose STATEV is kept (``fabric_at``, and always the last one)."""
         if isinstance(fabric_at, str):
             if fabric_at != "all":
                 raise ValueError("fabric_at must be a list of record indices or 'all'")
@@ -315,140 +219,109 @@ class Driver:
         else:
             keep = {int(i) if i >= 0 else nrec + int(i) for i in fabric_at}
         keep.add(nrec - 1)
+        return keep
 
-        pt = self.point
-        stress = np.array(pt.stress, dtype=np.float64)
-        statev = np.array(pt.statev, dtype=np.float64)
-        strain = np.array(pt.strain, dtype=np.float64)
-        dd = np.array(pt.ddsdde, dtype=np.float64)
+    def _record(self, rec: "_Records", j: int, istep: int, state: "_State", iters: int = 0,
+                cuts: int = 0, tol: float = 0.0) -> None:
+        """Record ``j`` from the current state (the initial one, or after a cut-back
+        increment)."""
+        rec.put(j, istep, state.stress, state.strain, np.array(state.ddf),
+                state.statev[self._head], iters, cuts, tol)
 
-        nt = self.ntens
-        rec_stress = np.empty((nrec, nt))
-        rec_strain = np.empty((nrec, nt))
-        rec_dd = np.empty((nrec, nt, nt))
-        # 2D: void ratio, fraction sliding, fraction open; 3D: contact number, fraction
-        # sliding, fraction open, fraction in the cone (STATEV 4-6 and 8)
-        hdr_idx = [3, 4, 5, 7] if self.three_d else [3, 4, 5]
-        rec_hdr = np.empty((nrec, len(hdr_idx)))
-        rec_step = np.empty(nrec, dtype=np.int32)
-        rec_iter = np.zeros(nrec, dtype=np.int32)
-        rec_cut = np.zeros(nrec, dtype=np.int32)
-        rec_tol = np.zeros(nrec)
-        snaps = {}
+    def _plan(self, step: Step, state: "_State") -> "_Plan":
+        """The kernel's arguments for ``step`` from the current state: control codes, start
+        and end values in the UMAT convention, the constraints and the stress tolerance."""
+        nt, voigt = self.ntens, self._voigt
+        ctl = step.control
+        S = [voigt[i] for i, c in enumerate(ctl) if c == "S"]
+        codes = np.zeros(nt, dtype=np.int32)          # CTL_E = 0 (33 in 2D: eps_33 = 0)
+        for i, c in enumerate(ctl):
+            codes[voigt[i]] = {"E": 0, "S": 1, "F": 2}[c]
+        tgt = np.zeros(nt)
+        tgt[list(voigt)] = -np.asarray(step.target)   # UMAT convention
+        eps0 = state.strain.copy()
+        sig0 = state.stress.copy()
+        eps_end = eps0 + tgt if step.relative else tgt.copy()
+        if not self.three_d:
+            eps_end[2] = eps0[2]                      # plane strain
+        sig_end = sig0 + tgt if step.relative else tgt.copy()
+        scale = max(float(np.max(np.abs(sig0[list(voigt)]))),
+                    max((abs(sig_end[i]) for i in S), default=0.0), 1e-300)
+        nc = len(step._g)
+        cmat = np.zeros((max(nc, 1), nt), order="F")
+        cmat[:nc] = step._C
+        g = np.zeros(max(nc, 1))
+        g[:nc] = step._g
+        return _Plan(S, codes, eps0, eps_end, sig0, sig_end, nc, cmat, g, self.tol*scale,
+                     scale)
 
-        def record(j, istep):
-            rec_stress[j] = stress
-            rec_strain[j] = strain
-            rec_dd[j] = dd
-            rec_hdr[j] = statev[hdr_idx]
-            rec_step[j] = istep
-            if j in keep:
-                snaps[j] = statev.copy()
+    def _advance(self, plan: "_Plan", state: "_State", fa: float, fb: float, m: int):
+        """``m`` increments from fraction ``fa`` to ``fb`` of the step in the kernel's point
+        driver; the state is updated in place up to the last converged increment."""
+        return K.mixed_step(self._props, self._ndi, self._nshr, state.stress, state.statev,
+                            state.strain, state.ddf, plan.eps0, plan.eps_end, plan.sig0,
+                            plan.sig_end, plan.codes, plan.nc, plan.cmat, plan.g, fa, fb, m,
+                            plan.atol, self.max_iter, self._nhead)
 
-        record(0, -1)
-        bar = Progress(nrec - 1, enabled=self.progress, label=description or "hmicro")
-        j = 0
-        voigt = self._voigt
-        nh = max(hdr_idx) + 1
-        ddf = np.asfortranarray(dd)
-        for istep, step in enumerate(steps):
-            ctl = step.control
-            S = [voigt[i] for i, c in enumerate(ctl) if c == "S"]
-            codes = np.zeros(nt, dtype=np.int32)          # CTL_E = 0 (33 in 2D: eps_33 = 0)
-            for i, c in enumerate(ctl):
-                codes[voigt[i]] = {"E": 0, "S": 1, "F": 2}[c]
-            tgt = np.zeros(nt)
-            tgt[list(voigt)] = -np.asarray(step.target)   # UMAT convention
-            eps0 = strain.copy()
-            sig0 = stress.copy()
-            eps_end = eps0 + tgt if step.relative else tgt.copy()
-            if not self.three_d:
-                eps_end[2] = eps0[2]                      # plane strain
-            sig_end = sig0 + tgt if step.relative else tgt.copy()
-            scale = max(float(np.max(np.abs(sig0[list(voigt)]))),
-                        max((abs(sig_end[i]) for i in S), default=0.0), 1e-300)
-            atol = self.tol*scale
-            nc = len(step._g)
-            cmat = np.zeros((max(nc, 1), nt), order="F")
-            cmat[:nc] = step._C
-            g = np.zeros(max(nc, 1))
-            g[:nc] = step._g
-            n = step.increments
-            j_start = j
+    def _run_step(self, istep: int, step: Step, state: "_State", rec: "_Records", j: int,
+                  bar: Progress) -> int:
+        """The increments of one step, recorded from record ``j + 1`` on; returns the last
+        record written."""
+        plan = self._plan(step, state)
+        tol = plan.atol if plan.S else 0.0
+        n = step.increments
+        j_start = j
+        k = 1                                         # next increment of the step
+        while k <= n:
+            # a run of increments up to the next record whose fabric is kept
+            nxt = min((r for r in rec.keep if r > j), default=rec.n)
+            m = min(n - k + 1, nxt - j)
+            rs, re_, rdd, rh, rit, nok, _status, _info = self._advance(
+                plan, state, (k - 1)/n, (k - 1 + m)/n, m)
+            for q in range(nok):
+                j += 1
+                rec.put(j, istep, rs[:, q], re_[:, q], rdd[:, :, q], rh[self._head, q],
+                        rit[q], 0, tol)
+            k += nok
+            if nok < m:
+                # increment k failed: halve it until its pieces pass (cutbacks)
+                iters, cuts = self._cut_back(istep, step, k, plan, state, bar)
+                j += 1
+                self._record(rec, j, istep, state, iters, cuts, tol)
+                k += 1
+            rec.keep_state(j, state.statev)
+            bar.update(j)
+        if plan.S:
+            self._check_converged(istep, step, rec.stress, j_start, j, plan.sig0,
+                                  plan.sig_end, plan.S, plan.atol, plan.scale, bar)
+        return j
 
-            def advance(fa, fb, m):
-                """m increments from fraction fa to fb in the kernel's point driver."""
-                nonlocal stress, statev, strain
-                out = _kernel.hm_mixed_step(self._props, self._ndi, self._nshr, stress, statev,
-                                            strain, ddf, eps0, eps_end, sig0, sig_end, codes,
-                                            nc, cmat, g, fa, fb, m, atol, self.max_iter, nh)
-                return out
-
-            k = 1                                         # next increment of the step
-            while k <= n:
-                # a run of increments up to the next record whose fabric is kept
-                nxt = min((r for r in keep if r > j), default=nrec)
-                m = min(n - k + 1, nxt - j)
-                rs, re_, rdd, rh, rit, nok, status, info = advance((k - 1)/n, (k - 1 + m)/n, m)
-                for q in range(nok):
-                    j += 1
-                    rec_stress[j] = rs[:, q]
-                    rec_strain[j] = re_[:, q]
-                    rec_dd[j] = rdd[:, :, q]
-                    rec_hdr[j] = rh[hdr_idx, q]
-                    rec_step[j] = istep
-                    rec_iter[j] = rit[q]
-                    rec_tol[j] = atol if S else 0.0
-                k += nok
-                if nok < m:
-                    # increment k failed: halve it until its pieces pass (cutbacks)
-                    pending = [((k - 1)/n, k/n, 1)]
-                    iters = cuts = 0
-                    while pending:
-                        a_, b_, depth = pending.pop()
-                        rs, re_, rdd, rh, rit, nok, status, info = advance(a_, b_, 1)
-                        if nok == 1:
-                            iters += int(rit[0])
-                            continue
-                        reason = self._failure(status, info)
-                        if depth > self.max_cutbacks or not reason[1]:
-                            bar.close()
-                            err = reason[2]
-                            if not reason[1]:
-                                raise DriverError(istep, step.name, k, reason[0], err) from err
-                            raise DriverError(istep, step.name, k,
-                                              f"{reason[0]} (after {depth - 1} cutbacks)",
-                                              err) from err
-                        mid = 0.5*(a_ + b_)
-                        pending.append((mid, b_, depth + 1))
-                        pending.append((a_, mid, depth + 1))
-                        cuts += 1
-                    j += 1
-                    dd = np.array(ddf)
-                    rec_stress[j] = stress
-                    rec_strain[j] = strain
-                    rec_dd[j] = dd
-                    rec_hdr[j] = statev[hdr_idx]
-                    rec_step[j] = istep
-                    rec_iter[j] = iters
-                    rec_cut[j] = cuts
-                    rec_tol[j] = atol if S else 0.0
-                    k += 1
-                if j in keep:
-                    snaps[j] = statev.copy()
-                bar.update(j)
-            if S:
-                self._check_converged(istep, step, rec_stress, j_start, j, sig0, sig_end, S,
-                                      atol, scale, bar)
-        dd = np.array(ddf)
-        bar.close()
-
-        pt.set_state(stress, statev, strain, dd)
-        meta = {"steps": [s.as_dict() for s in steps], "tol": self.tol,
-                "max_iter": self.max_iter, "max_cutbacks": self.max_cutbacks,
-                "p0": self.p0, "description": description, "ntens": nt}
-        return Result.from_records(self.material, rec_stress, rec_strain, rec_dd, rec_hdr,
-                                   rec_step, rec_iter, rec_cut, snaps, meta, rec_tol)
+    def _cut_back(self, istep: int, step: Step, k: int, plan: "_Plan", state: "_State",
+                  bar: Progress) -> tuple[int, int]:
+        """Increment ``k`` of the step in halves, quarters, ... until every piece converges;
+        returns (Newton iterations, halvings). DriverError after ``max_cutbacks`` levels or
+        at once for a kernel error that is not recoverable."""
+        n = step.increments
+        pending = [((k - 1)/n, k/n, 1)]
+        iters = cuts = 0
+        while pending:
+            a_, b_, depth = pending.pop()
+            _rs, _re, _rdd, _rh, rit, nok, status, info = self._advance(plan, state, a_, b_, 1)
+            if nok == 1:
+                iters += int(rit[0])
+                continue
+            reason, recoverable, err = self._failure(status, info)
+            if depth > self.max_cutbacks or not recoverable:
+                bar.close()
+                if not recoverable:
+                    raise DriverError(istep, step.name, k, reason, err) from err
+                raise DriverError(istep, step.name, k,
+                                  f"{reason} (after {depth - 1} cutbacks)", err) from err
+            mid = 0.5*(a_ + b_)
+            pending.append((mid, b_, depth + 1))
+            pending.append((a_, mid, depth + 1))
+            cuts += 1
+        return iters, cuts
 
     # ----------------------------------------------------------------- failures --
     @staticmethod
@@ -469,10 +342,10 @@ class Driver:
 
     def _failure(self, status, info):
         """(reason, recoverable, KernelError or None) for a failed increment."""
-        if status == _DRV_NO_CONVERGENCE:
+        if status == K.DRV_NO_CONVERGENCE:
             return (f"Newton iterations did not converge in {self.max_iter} iterations "
                     f"(residual {info[0]:.3g}, tolerance {info[1]:.3g})", True, None)
-        if status == _DRV_SINGULAR:
+        if status == K.DRV_SINGULAR:
             return ("singular tangent in the stress-controlled components", True, None)
         name, rec = K.status_info(status)
         try:
@@ -484,11 +357,80 @@ class Driver:
         return (f"unknown status {status}", False, None)
 
 
-def run(material, steps: Sequence[Step], p0: float | None = None, stress=None,
-        fabric_at: Sequence[int] | str = (), description: str = "", **options):
+def run(material: Material, steps: Sequence[Step | Mapping], p0: float | None = None,
+        stress: ArrayLike | None = None, fabric_at: Sequence[int] | str = (),
+        description: str = "", **options) -> Result:
     """Run ``steps`` from an isotropic state ``p0`` (or a given ``stress``); a Result.
 
     ``options`` go to :class:`Driver` (tol, max_iter, max_cutbacks, progress).
     """
     drv = Driver(material, p0=p0, stress=stress, **options)
     return drv.run(steps, fabric_at=fabric_at, description=description)
+
+
+@dataclass
+class _State:
+    """The running state of a driver run (updated in place by the kernel's point driver)."""
+
+    stress: np.ndarray
+    statev: np.ndarray
+    strain: np.ndarray
+    ddf: np.ndarray            # DDSDDE, Fortran order
+
+    @classmethod
+    def of(cls, point: MaterialPoint) -> "_State":
+        dd = np.array(point.ddsdde, dtype=np.float64)
+        return cls(np.array(point.stress, dtype=np.float64),
+                   np.array(point.statev, dtype=np.float64),
+                   np.array(point.strain, dtype=np.float64), np.asfortranarray(dd))
+
+
+@dataclass
+class _Plan:
+    """The kernel's arguments for one step (:meth:`Driver._plan`)."""
+
+    S: list                    # Voigt positions of the stress-controlled components
+    codes: np.ndarray
+    eps0: np.ndarray
+    eps_end: np.ndarray
+    sig0: np.ndarray
+    sig_end: np.ndarray
+    nc: int
+    cmat: np.ndarray
+    g: np.ndarray
+    atol: float
+    scale: float
+
+
+class _Records:
+    """The arrays of a run, one row per record, and the STATEV kept at the records ``keep``."""
+
+    def __init__(self, n: int, ntens: int, nhead: int, keep: set[int]):
+        self.n = n
+        self.keep = keep
+        self.stress = np.empty((n, ntens))
+        self.strain = np.empty((n, ntens))
+        self.dd = np.empty((n, ntens, ntens))
+        self.head = np.empty((n, nhead))
+        self.step = np.empty(n, dtype=np.int32)
+        self.iters = np.zeros(n, dtype=np.int32)
+        self.cuts = np.zeros(n, dtype=np.int32)
+        self.tol = np.zeros(n)
+        self.snaps: dict[int, np.ndarray] = {}
+
+    def put(self, j: int, istep: int, stress, strain, dd, head, iters: int, cuts: int,
+            tol: float) -> None:
+        """Record ``j``."""
+        self.stress[j] = stress
+        self.strain[j] = strain
+        self.dd[j] = dd
+        self.head[j] = head
+        self.step[j] = istep
+        self.iters[j] = iters
+        self.cuts[j] = cuts
+        self.tol[j] = tol
+
+    def keep_state(self, j: int, statev: np.ndarray) -> None:
+        """Keep a copy of ``statev`` at record ``j`` if it is one of ``keep``."""
+        if j in self.keep:
+            self.snaps[j] = statev.copy()

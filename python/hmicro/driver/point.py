@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from . import _kernel
-from . import _kernelapi as K
-from . import _units
+from .. import _units
+from ..kernel import api as K
+from ..materials.base import Material
 
 __all__ = ["MaterialPoint"]
 
@@ -50,10 +51,10 @@ class MaterialPoint:
         for 200 kPa in Pa, say).
     """
 
-    def __init__(self, material, stress=None, p0: float | None = None,
-                 ntens: int | None = None):
+    def __init__(self, material: Material, stress: ArrayLike | None = None,
+                 p0: float | None = None, ntens: int | None = None):
         if ntens is None:
-            ntens = 4 if getattr(material, "two_dimensional", True) else 6
+            ntens = material.ntens
         if ntens not in _LAYOUT:
             raise ValueError(f"ntens must be 4 or 6, not {ntens}")
         self.material = material
@@ -92,7 +93,7 @@ class MaterialPoint:
         self.update(np.zeros(ntens))
 
     # ------------------------------------------------------------------ updates --
-    def update(self, dstrain, commit: bool = True):
+    def update(self, dstrain: ArrayLike, commit: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """One UMAT call with the Voigt strain increment ``dstrain``.
 
         Returns
@@ -116,7 +117,7 @@ class MaterialPoint:
             return stress.copy(), ddsdde.copy(order="K")
         return stress, ddsdde
 
-    def trial(self, dstrain):
+    def trial(self, dstrain: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Stress, tangent and state after ``dstrain`` without changing the point."""
         stress, statev, ddsdde, _ = self._call(dstrain)
         return stress, ddsdde, statev
@@ -127,13 +128,14 @@ class MaterialPoint:
         dstrain = np.ascontiguousarray(dstrain, dtype=np.float64)
         if dstrain.shape != (self.ntens,):
             raise ValueError(f"dstrain must have {self.ntens} components, got {dstrain.shape}")
-        stress, statev, ddsdde, nsub, status, info = _kernel.hm_trial(
+        stress, statev, ddsdde, nsub, status, info = K.trial(
             self.stress, self.statev, dstrain, self._props, self._ndi, self._nshr)
         if status != 0:
             K.check(status, info, self._props, "material point update")
         return stress, statev, ddsdde, nsub
 
-    def set_state(self, stress, statev, strain, ddsdde=None) -> None:
+    def set_state(self, stress: ArrayLike, statev: ArrayLike, strain: ArrayLike,
+                  ddsdde: ArrayLike | None = None) -> None:
         """Overwrite the point's state (used by drivers to commit a converged trial)."""
         self.stress = np.array(stress, dtype=np.float64)
         self.statev = np.array(statev, dtype=np.float64)
@@ -150,33 +152,40 @@ class MaterialPoint:
         return new
 
     # -------------------------------------------------------------- observables --
+    def _header(self, name: str, what: str) -> float:
+        """STATEV entry ``name`` of the material's layout (AttributeError naming ``what``
+        when the model has no such entry)."""
+        try:
+            i = self.material.layout.index(name)
+        except KeyError:
+            raise AttributeError(f"{what}: the {type(self.material).__name__} state has no "
+                                 f"{name} entry") from None
+        return float(self.statev[i])
+
     @property
     def void_ratio(self) -> float:
-        """Global void ratio of the hexagon assembly (H-model only)."""
-        if getattr(self.material, "model", 1) != 1:
-            raise AttributeError("void_ratio: the microdirectional model has no void ratio "
-                                 "(see contact_number)")
-        return float(self.statev[3])
+        """Global void ratio of the hexagon assembly (H-model only; STATEV VOID_RATIO)."""
+        return self._header("VOID_RATIO", "void_ratio (the microdirectional model has none: "
+                                          "see contact_number)")
 
     @property
     def contact_number(self) -> float:
-        """Microdirectional model: number of contacts relative to the initial state."""
-        if getattr(self.material, "model", 1) != 2:
-            raise AttributeError("contact_number: microdirectional model only")
-        return float(self.statev[3])
+        """Microdirectional model: number of contacts relative to the initial state
+        (STATEV NCONT)."""
+        return self._header("NCONT", "contact_number (microdirectional model only)")
 
     @property
     def fraction_sliding(self) -> float:
-        """Fraction of hexagons whose contact 1 slides."""
-        return float(self.statev[4])
+        """Fraction of hexagons whose contact 1 slides (STATEV FRAC_SLIDE)."""
+        return self._header("FRAC_SLIDE", "fraction_sliding")
 
     @property
     def fraction_open(self) -> float:
-        """Fraction of hexagons with an open contact (carrying no force)."""
-        return float(self.statev[5])
+        """Fraction of hexagons with an open contact, carrying no force (STATEV FRAC_OPEN)."""
+        return self._header("FRAC_OPEN", "fraction_open")
 
     def fabric(self) -> dict[str, np.ndarray]:
-        """Per-direction state.
+        """Per-direction state (the material's :meth:`fabric` of the point's STATEV).
 
         H-model: ``theta`` and ``alpha`` (rad), forces ``n1``, ``t1``, ``n2`` (compression
         positive), branch lengths ``d1``, ``d2``, ``regime`` (0 stick, +1/-1 sliding, 2 open)
@@ -186,21 +195,7 @@ class MaterialPoint:
         vectors ``g`` (ndir x 3, stress units, g = 2 r_g N_v F), signed normal force ``gn``
         (negative: gap), relative density ``omega``, ``regime`` (0 stick, 1 sliding, 2 open)
         and ``in_cone`` (fraction of the direction's cell inside the extinction cone)."""
-        ndir = int(self.material.ndir)
-        if getattr(self.material, "model", 1) == 2:
-            n, w, g, gn, om, reg, cone, status = _kernel.hm_md_fabric(self._props, self.statev,
-                                                                      ndir)
-            if status != 0:
-                K.check(status, np.zeros(4), self._props, "fabric")
-            return {"n": np.array(n).T, "w": np.array(w), "g": np.array(g).T,
-                    "gn": np.array(gn), "omega": np.array(om), "regime": np.array(reg),
-                    "in_cone": np.array(cone)}
-        out = _kernel.hm_fabric(self._props, self.statev, ndir)
-        *arrays, status = out
-        if status != 0:
-            K.check(status, np.zeros(4), self._props, "fabric")
-        keys = ("theta", "alpha", "n1", "t1", "n2", "d1", "d2", "regime", "e")
-        return {k: np.array(v) for k, v in zip(keys, arrays)}
+        return self.material.fabric(self.statev)
 
     def __repr__(self) -> str:
         return f"MaterialPoint({self.material!r}, stress={self.stress.tolist()})"

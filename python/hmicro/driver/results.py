@@ -26,10 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _kernel
-from . import _kernelapi as K
+from .point import MaterialPoint
 
-__all__ = ["Result", "QUANTITIES"]
+__all__ = ["Result", "QUANTITIES", "QUANTITIES_3D", "STATE_QUANTITIES", "recorded_state"]
 
 
 def _comment_value(v) -> str:
@@ -102,6 +101,25 @@ QUANTITIES_3D = {
     "fraction_open": ("-", "weight fraction of open contacts"),
     "fraction_cone": ("-", "weight fraction inside the extinction cone"),
 }
+#: Result quantities read from STATEV at every increment -> the kernel's STATEV name; a
+#: material records those its layout has (the H-model: void ratio, fractions sliding and
+#: open; the microdirectional model: contact number, the fractions and the cone fraction).
+STATE_QUANTITIES = {
+    "void_ratio": "VOID_RATIO",
+    "contact_number": "NCONT",
+    "fraction_sliding": "FRAC_SLIDE",
+    "fraction_open": "FRAC_OPEN",
+    "fraction_cone": "FRAC_CONE",
+}
+
+
+def recorded_state(material) -> dict[str, str]:
+    """The :data:`STATE_QUANTITIES` that ``material``'s STATEV layout holds, in the order of
+    the Result's columns: quantity -> STATEV name."""
+    names = set(material.layout.statev_names)
+    return {q: n for q, n in STATE_QUANTITIES.items() if n in names}
+
+
 _RAW = {
     "stress": ("stress", "Voigt STRESS 11, 22, 33, 12; UMAT convention, tension positive"),
     "strain": ("-", "Voigt STRAN 11, 22, 33, 12 (engineering shear); tension positive"),
@@ -152,11 +170,16 @@ class Result:
 
     # ------------------------------------------------------------ construction --
     @classmethod
-    def from_records(cls, material, stress, strain, ddsdde, hdr, step, iters, cuts, snaps,
-                     meta, tolerance=None):
+    def from_records(cls, material, stress: np.ndarray, strain: np.ndarray,
+                     ddsdde: np.ndarray, hdr: np.ndarray, step: np.ndarray, iters: np.ndarray,
+                     cuts: np.ndarray, snaps: dict, meta: dict,
+                     tolerance: np.ndarray | None = None) -> "Result":
+        """A Result from the driver's record arrays (UMAT convention). ``hdr`` holds one
+        column per :func:`recorded_state` entry of ``material``, in that order."""
         e = -strain
         s = -stress
         meta = dict(meta)
+        state = {q: hdr[:, c] for c, q in enumerate(recorded_state(material))}
         if stress.shape[1] == 6:
             meta["ntens"] = 6
             s3 = 0.5*(s[:, 1] + s[:, 2])
@@ -165,8 +188,7 @@ class Result:
                 "shear_strain": e[:, 3], "volumetric_strain": e[:, 0] + e[:, 1] + e[:, 2],
                 "sigma1": s[:, 0], "sigma2": s[:, 1], "sigma3": s3, "sigma12": s[:, 3],
                 "p": (s[:, 0] + s[:, 1] + s[:, 2])/3.0, "q": s[:, 0] - s3,
-                "contact_number": hdr[:, 0], "fraction_sliding": hdr[:, 1],
-                "fraction_open": hdr[:, 2], "fraction_cone": hdr[:, 3],
+                **state,
                 "step": step, "iterations": iters, "cutbacks": cuts,
                 "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
                 "stress": stress, "strain": strain, "ddsdde": ddsdde,
@@ -177,7 +199,7 @@ class Result:
             "volumetric_strain": e[:, 0] + e[:, 1],
             "sigma1": s[:, 0], "sigma2": s[:, 1], "sigma3": s[:, 2], "sigma12": s[:, 3],
             "p": 0.5*(s[:, 0] + s[:, 1]), "q": s[:, 0] - s[:, 1],
-            "void_ratio": hdr[:, 0], "fraction_sliding": hdr[:, 1], "fraction_open": hdr[:, 2],
+            **state,
             "step": step, "iterations": iters, "cutbacks": cuts,
             "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
             "stress": stress, "strain": strain, "ddsdde": ddsdde,
@@ -220,15 +242,10 @@ class Result:
     def material(self):
         """The material (rebuilt from the stored PROPS after loading from NPZ)."""
         if self._material is None:
-            from .materials import HModel, MicroDirectional
+            from ..materials import HModel, MicroDirectional
             m = self.meta["material"]
-            kw = {n.lower(): v for n, v in zip(m["prop_names"], m["props"]) if n != "MODEL"}
-            kw["ndir"] = int(kw["ndir"])
-            if m.get("class") == "MicroDirectional":
-                kw["lam"] = kw.pop("lambda")
-                self._material = MicroDirectional(**kw)
-            else:
-                self._material = HModel(**kw)
+            cls = MicroDirectional if m.get("class") == "MicroDirectional" else HModel
+            self._material = cls.from_props(m["props"])
         return self._material
 
     @property
@@ -247,24 +264,16 @@ class Result:
         return i + len(self) if i < 0 else i
 
     def fabric(self, i: int = -1) -> dict[str, np.ndarray]:
-        """Per-direction fabric at record ``i``: theta, alpha (rad), forces n1, t1, n2
-        (compression positive), d1, d2, regime (0 stick, +1/-1 sliding, 2 open), e; for a 3D
-        material the keys of :meth:`MaterialPoint.fabric` (n, w, g, gn, omega, regime,
-        in_cone)."""
+        """Per-direction fabric at record ``i``: the keys of :meth:`MaterialPoint.fabric`
+        (H-model: theta, alpha (rad), forces n1, t1, n2 (compression positive), d1, d2,
+        regime (0 stick, +1/-1 sliding, 2 open), e; microdirectional model: n, w, g, gn,
+        omega, regime, in_cone)."""
         if self.ntens == 6:
             return self.point(i).fabric()
-        statev = self.statev(i)
-        props = np.ascontiguousarray(self.meta["material"]["props"], dtype=np.float64)
-        ndir = int(props[6])
-        *arrays, status = _kernel.hm_fabric(props, statev, ndir)
-        if status != 0:
-            K.check(status, np.zeros(4), props, "fabric")
-        keys = ("theta", "alpha", "n1", "t1", "n2", "d1", "d2", "regime", "e")
-        return {k: np.array(v) for k, v in zip(keys, arrays)}
+        return self.material.fabric(self.statev(i))
 
-    def point(self, i: int = -1):
+    def point(self, i: int = -1) -> MaterialPoint:
         """A :class:`~hmicro.MaterialPoint` in the state of record ``i`` (kept records only)."""
-        from .point import MaterialPoint
         i = self._index(i)
         statev = self.statev(i)
         pt = MaterialPoint(self.material, p0=max(float(self.data["p"][0]), 1e-12),

@@ -561,7 +561,7 @@ def single_element(material, folder: str | os.PathLike, interface: str = "umat",
     st = stage("single_element", "mesh", "", 0.0, t_end, t_end/(2*steps), cons, [],
                ["Soil"], parts, max_iterations=10, min_iterations=1, number_cycles=1)
     write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
-               tables, set_tables, record={"statev_head": 7})
+               tables, set_tables, record={"statev_head": len(material.layout.header)})
     strain = np.column_stack([np.zeros_like(eyy), eyy, np.zeros_like(eyy), gxy])[1:]
     return {"strain": strain, "times": times[1:]}
 
@@ -661,7 +661,7 @@ def biaxial(material, folder: str | os.PathLike, p0: float, interface: str = "um
     _add_edge(mesh, "right_edge", "right", condition="UPwNormalFaceLoadCondition2D2N")
     _add_edge(mesh, "top_edge", "top", reverse=True)
     write_case(folder, mesh, [st], [[material_entry(material, interface, "PorousDomain.Soil")]],
-               tables, set_tables, record={"statev_head": 7})
+               tables, set_tables, record={"statev_head": len(material.layout.header)})
     return {"width": width, "height": height, "p0": p0}
 
 
@@ -760,7 +760,7 @@ def footing(material, folder: str | os.PathLike, interface: str = "umat", b: flo
             "props": [float(x) for x in material.props],
             "elements": len(mesh.elements), "points": 4*len(mesh.elements)}
     write_case(folder, mesh, [st1, st2], [m1, m2], tables, set_tables,
-               record={"statev_head": 7, "footing": case})
+               record={"statev_head": len(material.layout.header), "footing": case})
     return case
 
 
@@ -848,8 +848,7 @@ def run_footing(output: str | os.PathLike, material=None, interface: str = "umat
         shutil.copytree(decks, case_dir, dirs_exist_ok=True)
         case = json.loads((case_dir / "case.json").read_text())["record"]["footing"]
         if material is None:
-            kn, kt, phi_g, alpha0, rg, ndir, p0, de_sub, de_max = case["props"][1:10]
-            material = HModel(kn, kt, phi_g, alpha0, rg, int(ndir), p0, de_sub, de_max)
+            material = HModel.from_props(case["props"])
         mats = json.loads((case_dir / "MaterialParameters_stage2.json").read_text())
         lib = mats["properties"][0]["Material"]["Variables"]["UDSM_NAME"]
         if lib.startswith("./"):

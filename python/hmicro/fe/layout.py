@@ -2,12 +2,15 @@
 Markdown or plain text: ``hmicro layout --markdown [--ndir N]``."""
 from __future__ import annotations
 
+from ..kernel.layout import Entry
 from ..materials import HModel
 
 __all__ = ["props_table", "statev_table", "deck_snippet", "layout_markdown"]
 
-# Meaning of the STATEV entries by name stem; the names and indices themselves are the
-# kernel's (hm_state:state_name), so a change of layout shows up in the tables.
+# Meaning of the STATEV entries by name stem, until the kernel exports them (the Layout's
+# ``meaning``, empty today, is filled from an f2py entry hm_state_info once it exists; then
+# this table goes). The names and offsets themselves are the kernel's (hmicro.kernel.Layout),
+# so a change of layout shows up in the tables.
 _MEANING = {
     "INIT": "0 before the first call, 1 once initialised",
     "MODEL": "model id the state was made for",
@@ -32,24 +35,29 @@ def props_table(material: HModel | None = None) -> list[tuple[int, str, str, str
 
 
 def statev_table(ndir: int = 90) -> list[tuple[str, str, str]]:
-    """(index or range, name or name range, meaning); per-direction blocks as ranges."""
-    mat = HModel.paper_table2(ndir=ndir)
-    names = mat.statev_names
+    """(index or range, name or name range, meaning); per-direction blocks as ranges.
+    Indices are the decks' (1-based, Fortran)."""
+    entries = HModel.paper_table2(ndir=ndir).layout.statev
     rows, i = [], 0
-    while i < len(names):
-        stem = names[i].split("_")[0] if names[i][-3:].isdigit() else names[i]
-        if stem == names[i]:
-            rows.append((str(i + 1), names[i], _MEANING.get(stem, "")))
+    while i < len(entries):
+        name = entries[i].name
+        stem = name.split("_")[0] if name[-3:].isdigit() else name
+        if stem == name:
+            rows.append((str(i + 1), name, _meaning(entries[i], stem)))
             i += 1
         else:
             j = i
-            while j + 1 < len(names) and names[j + 1].startswith(stem + "_") \
-                    and names[j + 1][-3:].isdigit():
+            while j + 1 < len(entries) and entries[j + 1].name.startswith(stem + "_") \
+                    and entries[j + 1].name[-3:].isdigit():
                 j += 1
-            rows.append((f"{i + 1}..{j + 1}", f"{names[i]}..{names[j]}",
-                         _MEANING.get(stem, "")))
+            rows.append((f"{i + 1}..{j + 1}", f"{name}..{entries[j].name}",
+                         _meaning(entries[i], stem)))
             i = j + 1
     return rows
+
+
+def _meaning(entry: Entry, stem: str) -> str:
+    return entry.meaning or _MEANING.get(stem, "")
 
 
 def deck_snippet(material: HModel | None = None, name: str = "HMICRO") -> str:
@@ -67,7 +75,9 @@ def layout_markdown(ndir: int = 90) -> str:
     out = ["### PROPS (*USER MATERIAL, CONSTANTS=%d)" % len(mat.props), "",
            "| # | name | unit | meaning | Table 2 (SI) |", "|---|---|---|---|---|"]
     out += [f"| {i} | {n} | {u} | {d} | {v:.6g} |" for i, n, u, d, v in props_table(mat)]
-    out += ["", f"### STATEV (*DEPVAR = {mat.nstatv} for NDIR = {ndir}: 7 + 5*NDIR)", "",
+    nhead, nblock = len(mat.layout.header), (mat.nstatv - len(mat.layout.header))//ndir
+    out += ["", f"### STATEV (*DEPVAR = {mat.nstatv} for NDIR = {ndir}: {nhead} + {nblock}*NDIR)",
+            "",
             "| # | name | meaning |", "|---|---|---|"]
     out += [f"| {i} | {n} | {m} |" for i, n, m in statev_table(ndir)]
     out += ["", "Units: any consistent system (SI above: N/m, m, Pa).", ""]

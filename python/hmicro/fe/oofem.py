@@ -28,6 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..kernel.layout import header_index
+from ..materials import MODEL_HMICRO
+
 __all__ = ["OofemError", "available", "single_element_deck", "run", "result"]
 
 #: OOFEM's Voigt order (11, 22, 33, 23, 13, 12) <-> Abaqus's (11, 22, 33, 12, 13, 23): one swap
@@ -149,7 +152,7 @@ def result(data: dict, p0: float | None = None) -> dict:
     volumetric_strain, sigma1, sigma2, p, q, void_ratio, stress, strain (tension positive)."""
     stress = data["stress"].mean(axis=1)
     strain = data["strain"].mean(axis=1)
-    e = data["statev"][:, :, 3].mean(axis=1)
+    e = data["statev"][:, :, header_index(MODEL_HMICRO, "VOID_RATIO")].mean(axis=1)
     if p0 is not None:
         stress = np.vstack([[-p0, -p0, -p0, 0, 0, 0], stress])
         strain = np.vstack([np.zeros(6), strain])

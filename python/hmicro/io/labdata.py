@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .results import QUANTITIES, QUANTITIES_3D, _comment_value
+from ..driver.results import QUANTITIES, QUANTITIES_3D, _comment_value
 
 __all__ = ["LabTest", "LabDataError", "read_lab_test", "TEST_KINDS", "VOCABULARY",
            "parse_quantity"]

@@ -30,11 +30,11 @@ import re
 import tomllib
 from pathlib import Path
 
-from . import _options as _opt
-from . import lab
-from ._errors import KernelError, OptionError, SpecError
-from .driver import DriverError, Step
-from .materials import HModel, MicroDirectional
+from .. import _options as _opt
+from .. import lab
+from .._errors import KernelError, OptionError, SpecError
+from ..driver import DriverError, Step
+from ..materials import HModel, MicroDirectional
 
 __all__ = ["load_spec", "run_spec", "SCHEMA"]
 
@@ -432,7 +432,7 @@ def run_spec(path, progress: bool | None = None):
                 res.save(files[kind])
                 written.append(files[kind])
         if "png" in files:
-            from .plotting import plot_result
+            from ..analysis.plot import plot_result
             plot_result(res, files["png"], title=spec["description"])
             written.append(files["png"])
     except OSError as exc:

@@ -1,14 +1,26 @@
 """Thin, typed access to the compiled kernel (``hmicro._kernel``): string decoding and
-status codes turned into exceptions. No physics here."""
+status codes turned into exceptions. No physics here.
+
+This is the one module of the package that imports ``hmicro._kernel``: every other module
+reaches the kernel through the functions below (or :mod:`hmicro.kernel.layout`, built on
+them).
+"""
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
-from . import _kernel
-from ._errors import error_class
+from .. import _kernel
+from .._errors import error_class
 
-__all__ = ["check", "message", "status_info", "prop_table", "state_name", "nstatv_for",
-           "alpha0_range", "sphere_rules", "sphere_points"]
+__all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
+           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "update",
+           "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
+           "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
+
+#: point-driver status codes of the kernel (fortran/hm_pointdriver.f90)
+DRV_NO_CONVERGENCE, DRV_SINGULAR = 101, 102
 
 
 def _str(x) -> str:
@@ -42,7 +54,7 @@ def check(status: int, info, props, context: str = "") -> None:
 
 def prop_table(model: int) -> list[tuple[str, str, str]]:
     """(name, unit, description) of every PROPS entry of a model, from the kernel's table."""
-    n = int(_kernel.hm_nprops(model))
+    n = nprops(model)
     rows = []
     for i in range(1, n + 1):
         name, unit, desc = _kernel.hm_prop_info(model, i)
@@ -89,3 +101,75 @@ def alpha0_range(phi_g: float) -> tuple[float, float]:
     """Admissible ALPHA0 range (deg) under isotropic stress for a friction angle (deg)."""
     amin, amax = _kernel.hm_alpha0_range(float(phi_g))
     return float(amin), float(amax)
+
+
+def extension_dir() -> Path:
+    """Directory of the compiled extension ``hmicro._kernel`` (in an editable install the
+    build directory, where the shared library lies too)."""
+    return Path(_kernel.__file__).resolve().parent
+
+
+def trial(stress, statev, dstrain, props, ndi: int, nshr: int):
+    """One UMAT call on copies of the state (``hm_trial``): (stress, statev, ddsdde, nsub,
+    status, info), new arrays; the arguments are left unchanged."""
+    return _kernel.hm_trial(stress, statev, dstrain, props, ndi, nshr)
+
+
+def update(stress, statev, dstrain, props, ndi: int, nshr: int):
+    """One UMAT call in place (``hm_update``): ``stress`` and ``statev`` are updated (left as
+    they came in when refused); returns (ddsdde, nsub, status, info)."""
+    return _kernel.hm_update(stress, statev, dstrain, props, ndi, nshr)
+
+
+def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
+               sig0, sig_end, codes, nc: int, cmat, g, fa: float, fb: float, n: int,
+               tol: float, max_iter: int, nhead: int):
+    """``m`` increments of a mixed-control step in the kernel's point driver
+    (``hm_mixed_step``, fortran/hm_pointdriver.f90). ``stress``, ``statev``, ``strain`` and
+    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment.
+    Returns (rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, status, info), with
+    ``rec_head`` the first ``nhead`` STATEV entries after each increment."""
+    return _kernel.hm_mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0,
+                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, n, tol,
+                                 max_iter, nhead)
+
+
+#: keys of :func:`hmodel_fabric`, in the kernel's order (``hm_fabric``)
+HMODEL_FABRIC_KEYS = ("theta", "alpha", "n1", "t1", "n2", "d1", "d2", "regime", "e")
+
+
+def hmodel_fabric(props, statev, ndir: int) -> dict[str, np.ndarray]:
+    """Per-direction state of the H-model (``hm_fabric``): theta, alpha (rad), forces n1,
+    t1, n2 (compression positive), d1, d2, regime (0 stick, +1/-1 sliding, 2 open), e."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    *arrays, status = _kernel.hm_fabric(props, statev, int(ndir))
+    if status != 0:
+        check(status, np.zeros(4), props, "fabric")
+    return {k: np.array(v) for k, v in zip(HMODEL_FABRIC_KEYS, arrays)}
+
+
+def microdir_fabric(props, statev, ndir: int) -> dict[str, np.ndarray]:
+    """Per-direction state of the microdirectional model (``hm_md_fabric``): directions n
+    (ndir x 3), weights w, scaled forces g (ndir x 3), gn, omega, regime, in_cone."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    n, w, g, gn, om, reg, cone, status = _kernel.hm_md_fabric(props, statev, int(ndir))
+    if status != 0:
+        check(status, np.zeros(4), props, "fabric")
+    return {"n": np.array(n).T, "w": np.array(w), "g": np.array(g).T, "gn": np.array(gn),
+            "omega": np.array(om), "regime": np.array(reg), "in_cone": np.array(cone)}
+
+
+def nprops(model: int) -> int:
+    """Number of PROPS entries of a model (``hm_nprops``)."""
+    return int(_kernel.hm_nprops(int(model)))
+
+
+def state_info(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str]:
+    """(unit, meaning) of STATEV(i) (1-based) from the kernel, or ('', '') while the kernel
+    does not export them (an f2py entry ``hm_state_info(model, i, ndir, ncoh)`` returning
+    (name, unit, desc) like ``hm_prop_info`` is planned)."""
+    info = getattr(_kernel, "hm_state_info", None)
+    if info is None:
+        return "", ""
+    _name, unit, desc = info(int(model), int(i), int(ndir), int(ncoh))
+    return _str(unit), _str(desc)

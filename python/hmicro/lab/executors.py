@@ -25,7 +25,7 @@ import os
 import sys
 from typing import Any, Callable, Sequence
 
-from ._progress import Progress
+from .._progress import Progress
 
 __all__ = ["Executor", "SerialExecutor", "ProcessExecutor", "FuturesExecutor",
            "DaskExecutor", "get_executor", "progress_enabled"]

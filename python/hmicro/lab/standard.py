@@ -22,8 +22,8 @@ from typing import Sequence
 
 import numpy as np
 
-from . import _options as _opt
-from .driver import Driver, Step
+from .. import _options as _opt
+from ..driver import Driver, Step
 
 __all__ = ["isotropic", "drained_biaxial", "undrained_biaxial", "proportional_strain",
            "oedometer", "cyclic", "drained_triaxial", "undrained_triaxial", "run_steps"]

@@ -36,9 +36,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from . import lab, stability
-from ._errors import KernelError
-from .driver import DriverError
+from .._errors import KernelError
+from ..analysis import stability
+from ..driver import Driver, DriverError
+from ..driver.results import _comment_value
+from . import standard as lab
 from .executors import get_executor
 
 __all__ = ["sweep", "SweepTable", "summarise", "SUMMARY_COLUMNS"]
@@ -166,7 +168,6 @@ class SweepTable:
 
     def to_csv(self, path) -> None:
         """CSV: the header row, ``# key = value`` comment lines (no commas), the rows."""
-        from .results import _comment_value
         names = list(self.columns)
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
@@ -219,7 +220,6 @@ def _check_arguments(test: str, kwargs: dict) -> None:
     run, naming the nearest valid one."""
     import difflib
     import inspect
-    from .driver import Driver
     known = set(inspect.signature(getattr(lab, test)).parameters) - {"material", "options"}
     known |= set(inspect.signature(Driver.__init__).parameters) - {"self", "material",
                                                                    "p0", "stress"}

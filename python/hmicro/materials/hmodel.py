@@ -1,21 +1,18 @@
-"""Material definitions: parameters -> PROPS, NSTATV and names, read from the kernel's tables."""
+"""The H-microdirectional model (MODEL = 1): parameters -> PROPS, from the kernel's tables."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _kernelapi as K
-from . import _units
+from ..kernel import api as K
+from .base import MODEL_HMICRO, MaterialBase
 
-__all__ = ["HModel", "MicroDirectional", "MODEL_HMICRO", "MODEL_MICRODIR"]
-
-MODEL_HMICRO = 1
-MODEL_MICRODIR = 2
+__all__ = ["HModel"]
 
 
 @dataclass(frozen=True)
-class HModel:
+class HModel(MaterialBase):
     """The H-microdirectional model (Nicot & Darve, 2D, plane strain).
 
     Parameters
@@ -66,18 +63,10 @@ class HModel:
     _nstatv: int = field(init=False, repr=False, compare=False)
 
     model = MODEL_HMICRO
-
-    def __post_init__(self):
-        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
-        # a radian PHI_G would otherwise be blamed on ALPHA0
-        _units.check_angles(self, stacklevel=4)
-        _units.check_constants(self, stacklevel=4)
-        if isinstance(self.p0, (int, float)) and self.p0 > 0:
-            _units.check_pressure(self, self.p0, stacklevel=4)
-        object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
+    ntens = 4
 
     @classmethod
-    def paper_table2(cls, **overrides) -> "HModel":
+    def paper_table2(cls, **overrides: float) -> "HModel":
         """Table 2 of the paper in SI units: kn = 1000 kN/m, kt = 500 kN/m, phi_g = 20 deg,
         alpha0 = 42.8 deg; rg = 1 mm [choice: the paper gives no grain size,
         docs/hmodel.md#length-scale]."""
@@ -98,136 +87,16 @@ class HModel:
     @property
     def ncoh(self) -> int:
         """Cohorts of hexagons per direction in STATEV (1 without renewal)."""
-        return 1 if self.nstatv == 7 + 5*self.ndir else (self.nstatv - 7)//(6*self.ndir)
-
-    @property
-    def nstatv(self) -> int:
-        """Number of state variables (``*DEPVAR``) the UMAT needs."""
-        return self._nstatv
-
-    @staticmethod
-    def prop_table() -> list[tuple[str, str, str]]:
-        """(name, unit, description) of each PROPS entry, from the kernel."""
-        return K.prop_table(MODEL_HMICRO)
-
-    @property
-    def prop_names(self) -> list[str]:
-        return [row[0] for row in self.prop_table()]
-
-    @property
-    def statev_names(self) -> list[str]:
-        """Names of the state variables, from the kernel."""
-        if self.ncoh > 1:
-            return [K.state_name_coh(i, self.ndir, self.ncoh) for i in range(1, self.nstatv + 1)]
-        return [K.state_name(i, self.ndir) for i in range(1, self.nstatv + 1)]
+        return self.layout.ncoh
 
     def alpha0_range(self) -> tuple[float, float]:
         """ALPHA0 range (deg) with admissible forces under isotropic stress."""
         return K.alpha0_range(self.phi_g)
 
-    @property
-    def two_dimensional(self) -> bool:
-        return True
+    def fabric(self, statev: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-direction state of ``statev``: ``theta`` and ``alpha`` (rad), forces ``n1``,
+        ``t1``, ``n2`` (compression positive), branch lengths ``d1``, ``d2``, ``regime``
+        (0 stick, +1/-1 sliding, 2 open) and hexagon void ratio ``e``."""
+        return K.hmodel_fabric(self.props, statev, self.ndir)
 
 
-@dataclass(frozen=True)
-class MicroDirectional:
-    """The microdirectional model (Nicot & Darve, paper section 2): 3D, contacts in every
-    direction of the half sphere, affine kinematics (Eq. 4), Coulomb contacts (Eq. 5), an
-    evolving fabric and an extinction cone. See docs/microdir.md for the choices made where the
-    paper is silent.
-
-    Parameters
-    ----------
-    kn, kt : float
-        Normal and tangential contact stiffness (force/length), Eq. 5.
-    phi_g : float
-        Contact friction angle (deg).
-    theta_e : float
-        Half-angle of the extinction cone around the major principal strain direction (deg);
-        0 switches the cone off.
-    dens : float
-        Contact density factor (2 r_g)^2 N_v (1/length), N_v contacts per unit volume: the
-        stress scale, E_n = kn*dens. The paper does not give it [choice].
-    lam : float
-        Fabric rate lambda: d omega/omega = lam * deps_nn (0: no fabric evolution) [choice].
-    ndir : int
-        Directions on the half sphere: one of :meth:`rules` (Lebedev rules).
-    p0, de_sub, de_max : float
-        As for :class:`HModel`.
-
-    Use with ``MaterialPoint(mat, ntens=6)`` (or 4 for plane strain/axisymmetric states).
-    """
-
-    kn: float
-    kt: float
-    phi_g: float
-    theta_e: float
-    dens: float
-    lam: float = 0.0
-    ndir: int = 151
-    p0: float = 0.0
-    de_sub: float = 0.0
-    de_max: float = 0.0
-    _nstatv: int = field(init=False, repr=False, compare=False)
-
-    model = MODEL_MICRODIR
-
-    def __post_init__(self):
-        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
-        # a radian PHI_G would otherwise be blamed on ALPHA0
-        _units.check_angles(self, stacklevel=4)
-        _units.check_constants(self, stacklevel=4)
-        if isinstance(self.p0, (int, float)) and self.p0 > 0:
-            _units.check_pressure(self, self.p0, stacklevel=4)
-        object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
-
-    @classmethod
-    def paper_table1(cls, **overrides) -> "MicroDirectional":
-        """Table 1 of the paper in SI units: kn = 26000 kN/m, kt = 11000 kN/m, phi_g = 10 deg,
-        theta_e = 32 deg, p0 = 109 kPa. The contact density factor and the fabric rate are not in
-        the paper: dens and lam are this project's calibration [choice, docs/microdir.md]."""
-        args = dict(kn=2.6e7, kt=1.1e7, phi_g=10.0, theta_e=32.0, dens=PAPER_DENS,
-                    lam=PAPER_LAMBDA, ndir=151, p0=109e3)
-        args.update(overrides)
-        return cls(**args)
-
-    @property
-    def props(self) -> np.ndarray:
-        """PROPS vector for the UMAT (see :meth:`prop_names`)."""
-        return np.array([self.model, self.kn, self.kt, self.phi_g, self.theta_e, self.dens,
-                         self.lam, self.ndir, self.p0, self.de_sub, self.de_max],
-                        dtype=np.float64)
-
-    @property
-    def nstatv(self) -> int:
-        """Number of state variables (``*DEPVAR``) the UMAT needs."""
-        return self._nstatv
-
-    @staticmethod
-    def prop_table() -> list[tuple[str, str, str]]:
-        """(name, unit, description) of each PROPS entry, from the kernel."""
-        return K.prop_table(MODEL_MICRODIR)
-
-    @property
-    def prop_names(self) -> list[str]:
-        return [row[0] for row in self.prop_table()]
-
-    @property
-    def statev_names(self) -> list[str]:
-        """Names of the state variables, from the kernel."""
-        return [K.state_name(i, self.ndir, MODEL_MICRODIR) for i in range(1, self.nstatv + 1)]
-
-    @staticmethod
-    def rules() -> dict[int, int]:
-        """Available direction counts and the polynomial degree of each rule."""
-        return K.sphere_rules()
-
-    @property
-    def two_dimensional(self) -> bool:
-        return False
-
-
-#: Contact density factor (2 r_g)^2 N_v (1/m) and fabric rate used with Table 1 [choice].
-PAPER_DENS = 2.0
-PAPER_LAMBDA = 2.0

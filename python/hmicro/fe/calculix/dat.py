@@ -6,6 +6,13 @@ import re
 
 import numpy as np
 
+from ...driver.results import STATE_QUANTITIES, Result
+from ...kernel.layout import header_index
+from ...materials import MODEL_HMICRO
+
+#: the Result quantities the decks' SDV output gives (the H-model's header), in column order
+_HMODEL_STATE = ("void_ratio", "fraction_sliding", "fraction_open")
+
 __all__ = ["read_dat", "dat_result", "specimen_response"]
 
 _BLOCK_RE = re.compile(r"^\s*(stresses|strains|internal state variables|total force|"
@@ -74,7 +81,6 @@ def dat_result(dat: dict | str | os.PathLike, points=None, p0: float | None = No
     Values are the mean over the integration points ``points`` (indices into dat['points'],
     default all), with the initial state (time 0: stress -p0, zero strain) prepended when
     ``p0`` is given."""
-    from ...results import Result
 
     if not isinstance(dat, dict):
         dat = read_dat(dat)
@@ -83,14 +89,16 @@ def dat_result(dat: dict | str | os.PathLike, points=None, p0: float | None = No
     strain6 = dat["strain"][:, sel].mean(axis=1).copy()
     strain6[:, 3:] *= 2.0                                     # tensor -> engineering shear
     time = dat["time"]
-    hdr = np.full((len(time), 3), np.nan)
+    # the H-model's recorded STATEV (VOID_RATIO, FRAC_SLIDE, FRAC_OPEN), by name
+    names = list(STATE_QUANTITIES[q] for q in _HMODEL_STATE)
+    hdr = np.full((len(time), len(names)), np.nan)
     if "sdv" in dat:
-        hdr = dat["sdv"][:, sel, 3:6].mean(axis=1)           # VOID_RATIO, FRAC_SLIDE, FRAC_OPEN
+        hdr = dat["sdv"][:, sel, [header_index(MODEL_HMICRO, n) for n in names]].mean(axis=1)
     if p0 is not None:
         stress6 = np.vstack([np.array([-p0, -p0, -p0, 0, 0, 0], dtype=float), stress6])
         strain6 = np.vstack([np.zeros(6), strain6])
         time = np.concatenate([[0.0], time])
-        hdr = np.vstack([np.full(3, np.nan), hdr])
+        hdr = np.vstack([np.full(len(names), np.nan), hdr])
     order = [1, 0, 2, 3]                                       # ccx (x2 axial) -> driver
     stress, strain = stress6[:, order], strain6[:, order]
     n = len(time)
@@ -106,8 +114,8 @@ def dat_result(dat: dict | str | os.PathLike, points=None, p0: float | None = No
                       "shear_strain": e[:, 3], "volumetric_strain": e[:, 0] + e[:, 1],
                       "sigma1": s[:, 0], "sigma2": s[:, 1], "sigma3": s[:, 2],
                       "sigma12": s[:, 3], "p": 0.5*(s[:, 0] + s[:, 1]), "q": s[:, 0] - s[:, 1],
-                      "void_ratio": hdr[:, 0], "fraction_sliding": hdr[:, 1],
-                      "fraction_open": hdr[:, 2], "stress": stress, "strain": strain}, meta)
+                      **{q: hdr[:, c] for c, q in enumerate(_HMODEL_STATE)},
+                      "stress": stress, "strain": strain}, meta)
     res.data["time"] = np.asarray(time)
     res.units["time"] = "s"
     res.descriptions["time"] = "ccx step time"

@@ -35,13 +35,12 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from . import lab
-from ._errors import KernelError, UnitWarning
-from .driver import DriverError
-from .executors import SerialExecutor, get_executor, progress_enabled
-from .labdata import LabTest
-from .materials import HModel, MicroDirectional
-from .results import Result
+from .. import lab
+from .._errors import KernelError, UnitWarning
+from ..driver import DriverError, Result
+from ..io.labdata import VOCABULARY, LabTest
+from ..lab.executors import SerialExecutor, get_executor, progress_enabled
+from ..materials import HModel, MicroDirectional
 
 __all__ = ["fit", "Fit", "FitError", "FREE_PARAMETERS", "simulate_test"]
 
@@ -823,7 +822,6 @@ _AXES = {"strain": (100.0, "(%)"), "stress": (1e-3, "(kPa)")}
 
 
 def _axis(name: str) -> tuple[float, str]:
-    from .labdata import VOCABULARY
     kind = VOCABULARY.get(name, "-")
     f, u = _AXES.get(kind, (1.0, "(-)"))
     label = name.replace("_", " ")

@@ -1,0 +1,125 @@
+"""What every material shares: the :class:`Material` protocol that the driver, the lab tests
+and the hosts rely on, and :class:`MaterialBase`, the part of HModel and MicroDirectional
+that reads the kernel's tables (NSTATV, names, layout) and checks the units."""
+from __future__ import annotations
+
+from typing import Protocol, Sequence, runtime_checkable
+
+import numpy as np
+
+from .. import _units
+from ..kernel import api as K
+from ..kernel.layout import Layout, layout_for
+
+__all__ = ["Material", "MaterialBase", "MODEL_HMICRO", "MODEL_MICRODIR"]
+
+#: Model ids (PROPS(1)) of the kernel
+MODEL_HMICRO = 1
+MODEL_MICRODIR = 2
+
+
+@runtime_checkable
+class Material(Protocol):
+    """What the package needs from a material.
+
+    Attributes
+    ----------
+    model : int
+        The kernel's model id (PROPS(1)).
+    ntens : int
+        NTENS of the material's natural layout: 4 for a 2D (plane-strain) model, 6 for a 3D
+        one; the driver takes 3 (2D) or 6 (3D) step components accordingly.
+    ndir : int
+        Number of directions.
+    p0 : float
+        Initial isotropic pressure of the PROPS (compression positive; 0: none).
+    props : ndarray
+        The PROPS vector.
+    nstatv : int
+        Number of state variables.
+    layout : Layout
+        PROPS and STATEV by name (0-based offsets).
+    """
+
+    model: int
+    ntens: int
+    ndir: int
+    p0: float
+
+    @property
+    def props(self) -> np.ndarray: ...
+
+    @property
+    def nstatv(self) -> int: ...
+
+    @property
+    def layout(self) -> Layout: ...
+
+    @property
+    def prop_names(self) -> list[str]: ...
+
+    def fabric(self, statev: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-direction state of a STATEV vector of this material."""
+        ...
+
+
+class MaterialBase:
+    """Shared by the material dataclasses (frozen; each declares a ``_nstatv`` field with
+    ``init=False`` and the class attributes ``model`` and ``ntens``)."""
+
+    model: int
+    ntens: int
+
+    def __post_init__(self) -> None:
+        # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
+        # a radian PHI_G would otherwise be blamed on ALPHA0
+        _units.check_angles(self, stacklevel=4)
+        _units.check_constants(self, stacklevel=4)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=4)
+        object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
+
+    @property
+    def nstatv(self) -> int:
+        """Number of state variables (``*DEPVAR``) the UMAT needs."""
+        return self._nstatv
+
+    @property
+    def layout(self) -> Layout:
+        """PROPS and STATEV of this material by name (:class:`~hmicro.kernel.Layout`,
+        0-based offsets), from the kernel."""
+        return layout_for(self.model, self.ndir, self.nstatv)
+
+    #: PROPS names whose constructor keyword is not the lower-case name
+    _KEYWORDS: dict[str, str] = {}
+
+    @classmethod
+    def from_props(cls, props: Sequence[float]):
+        """The material of a PROPS vector, by the kernel's PROPS names (the constructor's
+        keywords are the names in lower case)."""
+        kw = {}
+        for (name, _unit, _desc), v in zip(cls.prop_table(), props):
+            if name != "MODEL":
+                kw[cls._KEYWORDS.get(name, name.lower())] = float(v)
+        kw["ndir"] = int(kw["ndir"])
+        return cls(**kw)
+
+    @classmethod
+    def prop_table(cls) -> list[tuple[str, str, str]]:
+        """(name, unit, description) of each PROPS entry, from the kernel."""
+        return K.prop_table(cls.model)
+
+    @property
+    def prop_names(self) -> list[str]:
+        """Names of the PROPS entries, from the kernel."""
+        return [row[0] for row in self.prop_table()]
+
+    @property
+    def statev_names(self) -> list[str]:
+        """Names of the state variables, from the kernel."""
+        return self.layout.statev_names
+
+    @property
+    def two_dimensional(self) -> bool:
+        """True for a 2D (plane-strain, NTENS = 4) model."""
+        return self.ntens == 4
