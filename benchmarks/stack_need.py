@@ -4,7 +4,7 @@ Compiles tests/c/test_threads.c against the installed shared library and bisects
 size (KiB) of one concurrent thread that makes the first call (the initial state) and 60
 increments, with a STATEV two million entries longer than needed. A stack that is too small
 crashes the child process (SIGSEGV on the guard page); the figure printed is the smallest size
-that ran. Prints only; CI does not run it (tests/test_threads.py checks 256 KiB threads).
+that ran. Prints only; CI does not run it (tests/kernel/test_threads.py checks 256 KiB threads).
 
     python benchmarks/stack_need.py
 """

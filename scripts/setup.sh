@@ -46,11 +46,11 @@ build_args=()
 [ "$extras" = test ] && build_args=(-Csetup-args=-Dtesting=true)
 .venv/bin/python -m pip install -q --no-build-isolation ${build_args[@]+"${build_args[@]}"} ".[${extras}]"
 if [ "$extras" = test ]; then
-  # OOFEM for tests/test_oofem.py: only a pre-release is on the index (2.6.0.dev1, a wheel for
+  # OOFEM for tests/hosts/test_oofem.py: only a pre-release is on the index (2.6.0.dev1, a wheel for
   # CPython 3.11 on manylinux x86_64), so it must be asked for with --pre.
   .venv/bin/python -m pip install -q --pre "oofem>=2.6.0.dev1" ||
     echo "setup: no oofem wheel for this Python/platform; the OOFEM tests will be skipped" >&2
-  # Kratos Multiphysics with its GeoMechanicsApplication for tests/test_kratos.py (wheels
+  # Kratos Multiphysics with its GeoMechanicsApplication for tests/hosts/test_kratos.py (wheels
   # on PyPI, about 275 MB): the UMAT and the PLAXIS-format UDSM in a geotechnical code. Pinned:
   # docs/hosts/kratos.md lists the facts of 10.4.4 that hmicro.fe.kratos relies on.
   .venv/bin/python -m pip install -q KratosMultiphysics==10.4.4 \

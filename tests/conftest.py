@@ -15,7 +15,7 @@ def pytest_report_header(config):
     except Exception as exc:                      # the header must never fail the run
         return f"hmicro: CalculiX cache not checked ({exc})"
     if exe is None:
-        return ("hmicro: no cached CalculiX build for this kernel: tests/test_calculix.py "
+        return ("hmicro: no cached CalculiX build for this kernel: tests/hosts/test_calculix.py "
                 "builds it first (about 70-90 s on 2 cores, then cached)")
     return f"hmicro: CalculiX build cached at {exe}"
 

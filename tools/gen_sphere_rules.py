@@ -6,7 +6,7 @@ inversion), so keeping one point of every pair n, -n and doubling its weight int
 even function exactly as the full rule does. The kept point is the one whose first non-zero
 coordinate in the order (z, y, x) is positive. Weights are normalised to sum to 1, so
 sum_k w_k f(n_k) is the mean of f over the sphere. The generated module is checked here (even
-monomials to the rule's degree) and again by tests/test_microdir.py through the kernel.
+monomials to the rule's degree) and again by tests/models/test_microdir.py through the kernel.
 
 Run:  python3 tools/gen_sphere_rules.py > fortran/hm_sphere.f90
 """
@@ -80,7 +80,7 @@ out.append("""!> Direction rules for the half sphere, as data (points and weight
 !> weights normalised to sum to 1, so that sum_k w_k f(n_k) is the mean of an even function f
 !> over the sphere. A rule of degree d integrates every polynomial of degree <= d exactly on the
 !> full sphere, hence every even polynomial of degree <= d - 1 on the half sphere (checked by the
-!> generator and by tests/test_microdir.py). The Lebedev rules of degree 13, 25 and 27 have a
+!> generator and by tests/models/test_microdir.py). The Lebedev rules of degree 13, 25 and 27 have a
 !> negative weight (a negative contact density) and are left out.
 !>
 !> | NDIR (half sphere) | full Lebedev rule | degree |

@@ -1,6 +1,6 @@
 """Make tests/data/reference_paths.npz: UMAT outputs on a fixed set of strain paths.
 
-The file pins the kernel's numbers: tests/test_reference_paths.py replays the same paths and
+The file pins the kernel's numbers: tests/kernel/test_reference_paths.py replays the same paths and
 compares stress, STATEV and DDSDDE with what is stored here (a refactoring or a speed change
 must keep them to 1e-13 relative; the test also reports whether they are bit-identical).
 Regenerate only for a deliberate change of the physics, and say so in the commit:

@@ -1,6 +1,6 @@
 /*
  * Drives the C interface of libhmicro_umat along strain paths read from a text file and
- * prints the stresses, for tests/test_capi.py to compare with hmicro.MaterialPoint.
+ * prints the stresses, for tests/hosts/test_capi.py to compare with hmicro.MaterialPoint.
  *
  * Input (whitespace separated): nprops props[nprops] ntens nstatv npt nsteps,
  *   then per point its initial stress[ntens], then per step and point dstran[ntens].

@@ -1,7 +1,7 @@
 /*
  * A host as careless as Kratos GeoMechanics: calls the Fortran-ABI umat_ (with its hidden
  * CMNAME length), hmicro_umat and the PLAXIS-format User_Mod of libhmicro_umat with NULL for
- * every pointer such a host leaves NULL, for tests/test_hostmem.py.
+ * every pointer such a host leaves NULL, for tests/hosts/test_hostmem.py.
  *
  * Usage: test_hostmem MODE < "nprops props[nprops]"   (MODE below). The results go to stdout
  * as "key value ..." lines; the library's messages go to stderr.

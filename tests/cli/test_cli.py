@@ -174,7 +174,7 @@ def test_layout_prints_the_deck_snippet_the_readme_shows():
         assert "*USER MATERIAL, CONSTANTS=10" in r.stdout and "*DEPVAR\n457" in r.stdout
         if "--markdown" in argv:
             assert "| MODEL |" in r.stdout and "| NSUB |" in r.stdout
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     assert "hmicro layout --markdown" in readme
 
 
@@ -222,7 +222,7 @@ def test_biaxial_without_matplotlib_still_writes_the_csv(tmp_path):
 def test_readme_error_example_is_what_the_cli_prints(tmp_path):
     """The README's `hmicro run bad.toml` line is the CLI's output for the spec with a typo
     (the lead's pre-stop hook spec)."""
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     shown = [ln for ln in readme.splitlines() if ln.startswith("hmicro: error: bad.toml:")]
     assert len(shown) == 1
     (tmp_path / "bad.toml").write_text('[material]\nmodel = "hmodel"\nkn = 1e6\nalpha_0 = 40\n')

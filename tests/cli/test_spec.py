@@ -86,10 +86,10 @@ def test_run_errors_name_the_table_and_keep_the_cause(tmp_path):
 
 
 def test_examples_match_the_schema():
-    ex = Path(__file__).resolve().parents[1] / "examples"
+    ex = Path(__file__).resolve().parents[2] / "examples"
     files = sorted(ex.glob("*.toml"))
     assert files
     for f in files:
         if f.stem.startswith(("fit_", "sweep_")):
-            continue        # `hmicro fit` / `hmicro sweep` specs: tests/test_calibration.py
+            continue        # `hmicro fit` / `hmicro sweep` specs: tests/fit/test_calibration.py
         load_spec(f)

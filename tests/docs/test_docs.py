@@ -4,7 +4,7 @@ from pathlib import Path
 
 import hmicro
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _table_rows(text, first_header):

@@ -16,7 +16,7 @@ import pytest
 
 import hmicro
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TEXT_SUFFIXES = {".md", ".py", ".f90", ".h", ".c", ".toml", ".sh", ".inp", ".txt", ".rst",
                  ".build", ".options", ".yaml", ".cfg"}
 
@@ -131,7 +131,7 @@ def test_nothing_cites_outside_material():
     ("Length scale", "length-scale"),
     ("Plane strain in a 3D host", "plane-strain-in-a-3d-host"),
     ("Table 1 and section 2.3, reproduced", "table-1-and-section-23-reproduced"),
-    ("Tests (`tests/test_microdir.py`)", "tests-teststest_microdirpy"),
+    ("Tests (`tests/models/test_microdir.py`)", "tests-teststest_microdirpy"),
 ])
 def test_slug_rule(title, slug):
     """The slug rule is GitHub's (checked on headings of these pages)."""

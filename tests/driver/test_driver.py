@@ -188,10 +188,10 @@ def test_example_spec_runs(tmp_path):
     """examples/*.toml load (they are part of the documentation)."""
     from pathlib import Path
     from hmicro.io.spec import load_spec
-    ex = Path(__file__).resolve().parents[1] / "examples"
+    ex = Path(__file__).resolve().parents[2] / "examples"
     for f in sorted(ex.glob("*.toml")):
         if f.stem.startswith(("fit_", "sweep_")):
-            continue            # `hmicro fit` / `hmicro sweep` specs: tests/test_calibration.py
+            continue            # `hmicro fit` / `hmicro sweep` specs: tests/fit/test_calibration.py
         load_spec(f)
 
 
@@ -243,7 +243,7 @@ def test_toml_spec_for_the_3d_model_equals_python_api(tmp_path):
                                       0.02, 40)
     np.testing.assert_array_equal(res.q, ref.q)
     assert res.ntens == 6
-    sp = load_spec(Path(__file__).resolve().parents[1]/"examples"/"drained_triaxial.toml")
+    sp = load_spec(Path(__file__).resolve().parents[2]/"examples"/"drained_triaxial.toml")
     assert isinstance(sp["material"], hmicro.MicroDirectional) and sp["test"][0] == \
         "drained_triaxial"
     with pytest.raises(ValueError, match="unknown preset 'paper_table2' for model"):

@@ -10,7 +10,7 @@ import pytest
 import hmicro
 from hmicro import FitError, LabTest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: known H-model parameters, not Table 2's
 TRUE = dict(kn=2.0e6, kt=7.0e5, phi_g=24.0, alpha0=47.0, rg=1e-3, ndir=18)
 START = dict(kn=1.0e6, kt=5.0e5, phi_g=20.0, alpha0=45.0, rg=1e-3, ndir=18)

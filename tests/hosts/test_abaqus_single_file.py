@@ -14,7 +14,7 @@ import pytest
 import hmicro
 from fe_paths import drained_biaxial_increments, strain_controlled
 
-HERE = Path(__file__).resolve().parent / "abaqus"
+HERE = Path(__file__).resolve().parents[1] / "abaqus"
 FC = shutil.which("gfortran")
 pytestmark = pytest.mark.skipif(FC is None, reason="gfortran not on PATH")
 

@@ -13,7 +13,7 @@ import pytest
 
 import hmicro
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1]
 CC = shutil.which("gcc") or shutil.which("cc")
 if CC is None and os.environ.get("HMICRO_REQUIRE_CC") == "1":
     raise RuntimeError("no C compiler (gcc) on PATH and HMICRO_REQUIRE_CC=1")

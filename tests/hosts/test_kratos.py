@@ -31,7 +31,7 @@ if _reason is not None and os.environ.get("HMICRO_REQUIRE_KRATOS") == "1":
     raise RuntimeError(f"HMICRO_REQUIRE_KRATOS=1 but {_reason}")
 needs_kratos = pytest.mark.skipif(_reason is not None, reason=str(_reason))
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples" / "kratos"
 TABLE2 = hmicro.HModel.paper_table2()
 MICRO = hmicro.MicroDirectional.paper_table1(ndir=73)

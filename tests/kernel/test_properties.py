@@ -295,7 +295,7 @@ def threads_exe(tmp_path_factory):
     lib = Path(hmicro.library_path())
     out = tmp_path_factory.mktemp("props_threads") / "test_threads"
     subprocess.run([CC, "-std=c11", "-D_POSIX_C_SOURCE=200809L", "-O1", "-pthread", "-I",
-                    hmicro.include_path(), str(Path(__file__).parent / "c" / "test_threads.c"),
+                    hmicro.include_path(), str(Path(__file__).resolve().parents[1] / "c" / "test_threads.c"),
                     "-o", str(out), str(lib), f"-Wl,-rpath,{lib.parent}", "-lm"], check=True)
     return out
 

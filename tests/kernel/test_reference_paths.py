@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-DATA = Path(__file__).parent / "data" / "reference_paths.npz"
+DATA = Path(__file__).resolve().parents[1] / "data" / "reference_paths.npz"
 _spec = importlib.util.spec_from_file_location(
-    "make_reference_paths", Path(__file__).parents[1] / "tools" / "make_reference_paths.py")
+    "make_reference_paths", Path(__file__).resolve().parents[2] / "tools" / "make_reference_paths.py")
 gen = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(gen)
 

@@ -11,7 +11,7 @@ import pytest
 
 import hmicro
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1]
 CC = shutil.which("gcc") or shutil.which("cc")
 REQUIRE = os.environ.get("HMICRO_REQUIRE_CC") == "1"
 

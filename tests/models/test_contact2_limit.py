@@ -43,7 +43,7 @@ def check_state(point, n1_0):
     """On every call: no tensile principal stress beyond 1e-9 p0; for every hexagon whose
     contact 1 is closed, compression-only normal forces, the Coulomb bound, no tensile side
     force (8 kn 2 rg eps, the round-off of an overlap) and Eq. 14 with N2 = 0 where contact 2
-    is open, to 1e-10 of the initial N1 plus 1e-13 kn 2 rg (tests/test_paths.py); the open
+    is open, to 1e-10 of the initial N1 plus 1e-13 kn 2 rg (tests/kernel/test_paths.py); the open
     hexagons carry no tangential force."""
     m = point.material
     mu = np.tan(np.radians(m.phi_g))
@@ -129,7 +129,7 @@ def test_simple_shear_opens_contact2_and_stays_compressive():
                          ids=["shear", "shear-extension"])
 def test_tangent_with_contact2_open(de_sub, step, deps):
     """DDSDDE equals a central finite difference of the update to 1e-7 relative (as
-    tests/test_side_force.py) in simple-shear states where hexagons carry force with contact 2
+    tests/models/test_side_force.py) in simple-shear states where hexagons carry force with contact 2
     open before and after the increment, in one sub-increment (the batch hands these hexagons
     to the scalar solve; h = 1e-8, measured 9e-9 - 1.5e-8) and through 3-4 sub-increments
     (DE_SUB = 2e-6, the sensitivities chained through the sub-increments; h = 1e-7, measured
@@ -152,7 +152,7 @@ def test_tangent_with_contact2_open(de_sub, step, deps):
 def test_batch_and_scalar_solves_agree_with_contact2_open(size):
     """The batch solve (one sub-increment) and the scalar solve agree on hexagon states along
     the simple shear, before, across and after contact 2 opens, to the tolerances of
-    tests/test_side_force.py (angle 1e-14, regime exactly, T1 and Love moments 1e-11 of the
+    tests/models/test_side_force.py (angle 1e-14, regime exactly, T1 and Love moments 1e-11 of the
     largest, volume 1e-13, sensitivities 1e-6 of the largest); many results have contact 2
     open (s1 = 0 < s2, not open), and those are the scalar solve's bit for bit (the batch
     accepts only roots with both contacts closed)."""

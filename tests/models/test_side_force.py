@@ -48,7 +48,7 @@ def check_hexagons(point, mu=MU):
     """No tensile principal stress beyond round-off (1e-9 p0); on every hexagon that can close
     no tensile side force beyond the round-off of an overlap (8 kn 2 rg eps = 3.6e-12 N),
     compression-only contacts, the Coulomb bound and equilibrium of grain 2 (Eq. 14, 1e-10 of
-    the largest N1 plus 1e-13 kn 2 rg, as tests/test_paths.py); and the kernel's fabric
+    the largest N1 plus 1e-13 kn 2 rg, as tests/kernel/test_paths.py); and the kernel's fabric
     output gives the same side forces."""
     s = point.stress
     smax = np.linalg.eigvalsh(np.array([[s[0], s[3]], [s[3], s[1]]])).max()
@@ -126,7 +126,7 @@ def test_drained_extension_gives_no_tension():
                          ids=["extension", "with-shear"])
 def test_tangent_on_the_side_limit(de_sub, step, deps):
     """DDSDDE equals a central finite difference of the update to 1e-7 relative (as
-    tests/test_tangent.py) in states where hexagons sit on the side-force limit during the
+    tests/kernel/test_tangent.py) in states where hexagons sit on the side-force limit during the
     increment: after 16 calls of the drained extension (7 on the limit, 8 sticking, 2 of which
     reach the limit within the increment) and after 25 (every closed hexagon on the limit); in
     one sub-increment (the batch solve, which hands these hexagons to the scalar solve; h =
@@ -163,7 +163,7 @@ def hexagon_states(mat):
 def test_batch_and_scalar_solves_agree_on_the_side_limit(size):
     """The batch solve (one sub-increment, the common path) and the scalar solve give the same
     hexagon on and around the side-force limit, to the tolerances of
-    tests/test_batch_solve.py: angle 1e-14, regime exactly, T1 and Love moments 1e-11 of the
+    tests/kernel/test_batch_solve.py: angle 1e-14, regime exactly, T1 and Love moments 1e-11 of the
     largest, volume 1e-13, sensitivities 1e-6 of the largest. Many results are on the limit
     (s2 = 0 with s1 > 0, sliding); the batch hands every hexagon whose angle is near or below
     phi_g to the scalar solve, so those are the scalar solve's bit for bit. The side force of
@@ -270,11 +270,11 @@ def test_fabric_reports_side_limited_hexagons_as_sliding():
 @pytest.mark.parametrize("seed", range(3))
 def test_random_paths_give_no_tension(phi_g, alpha0, seed):
     """On random strain paths (loading, unloading, shear; 1e-6 to 1e-3 per call, as
-    tests/test_paths.py) of materials whose friction angle exceeds the opening angle, every
+    tests/kernel/test_paths.py) of materials whose friction angle exceeds the opening angle, every
     call gives no tensile principal stress beyond 1e-9 p0, no tensile side force, Coulomb- and
     compression-bounded forces and equilibrium of grain 2 (Eq. 14, to the 1e-10 of
-    tests/test_paths.py), and the side-force limit is reached on the way. (Above 90 deg - phi_g
-    a T1 below -N1 cot(alpha) opens contact 2: tests/test_contact2_limit.py.)"""
+    tests/kernel/test_paths.py), and the side-force limit is reached on the way. (Above 90 deg - phi_g
+    a T1 below -N1 cot(alpha) opens contact 2: tests/models/test_contact2_limit.py.)"""
     mat = material(phi_g=phi_g, alpha0=alpha0)
     mu = np.tan(np.radians(phi_g))
     rng = np.random.default_rng(seed)
