@@ -8,6 +8,9 @@ its range), :class:`SpecError` (a TOML specification that does not match the sch
 """
 from __future__ import annotations
 
+import os
+from typing import Sequence
+
 __all__ = [
     "KernelError",
     "ConfigurationError",
@@ -35,7 +38,8 @@ class KernelError(RuntimeError):
         The kernel's details for the message.
     """
 
-    def __init__(self, message: str, status: int, name: str, recoverable: bool, info=()):
+    def __init__(self, message: str, status: int, name: str, recoverable: bool,
+                 info: Sequence[float] = ()):
         super().__init__(message)
         self.status = int(status)
         self.name = name
@@ -95,7 +99,7 @@ class OptionError(ValueError):
         What is allowed (``'a whole number from 1 to 1000'``).
     """
 
-    def __init__(self, option: str, value, allowed: str, problem: str | None = None):
+    def __init__(self, option: str, value: object, allowed: str, problem: str | None = None):
         self.option = option
         self.value = value
         self.allowed = allowed
@@ -120,7 +124,8 @@ class SpecError(ValueError):
         What is wrong, and what is allowed.
     """
 
-    def __init__(self, path, table: str, key: str, problem: str, allowed: str = ""):
+    def __init__(self, path: str | os.PathLike, table: str, key: str, problem: str,
+                 allowed: str = ""):
         self.path = str(path)
         self.table = table
         self.key = key

@@ -18,9 +18,15 @@ Nothing here is constitutive: every stress response comes from the Fortran kerne
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Sequence
+
 import numpy as np
 
 from ..kernel import api as K
+
+if TYPE_CHECKING:
+    from ..driver.point import MaterialPoint
+    from ..driver.results import Result
 
 __all__ = ["second_order_work", "tangent_spectrum", "conjugate_stress", "limit_state",
            "response_envelope", "negative_cone"]
@@ -34,7 +40,7 @@ def _components(result):
     return _ALL3D if np.shape(result["stress"])[1] == 6 else _INPLANE
 
 
-def second_order_work(result, normalized: bool = True) -> np.ndarray:
+def second_order_work(result: Result, normalized: bool = True) -> np.ndarray:
     """d2W of each increment along a path (length N - 1, increment k from record k to k+1).
 
     normalized : ``d2W / (|dsigma| |deps|)`` in [-1, 1]; otherwise dsigma : deps (stress unit).
@@ -50,7 +56,8 @@ def second_order_work(result, normalized: bool = True) -> np.ndarray:
         return np.where(den > 0, w/den, 0.0)
 
 
-def tangent_spectrum(result, components=None) -> dict[str, np.ndarray]:
+def tangent_spectrum(result: Result,
+                     components: Sequence[int] | None = None) -> dict[str, np.ndarray]:
     """Smallest eigenvalue and determinant of the symmetric part of DDSDDE at every record.
 
     components : Voigt indices kept (default: the in-plane 11, 22, 12 for the 2D model, all
@@ -65,12 +72,12 @@ def tangent_spectrum(result, components=None) -> dict[str, np.ndarray]:
     return {"min_eig": vals[:, 0], "det": np.linalg.det(Ks), "min_vec": vecs[:, :, 0]}
 
 
-def conjugate_stress(result, R: float) -> np.ndarray:
+def conjugate_stress(result: Result, R: float) -> np.ndarray:
     """sigma1 + R sigma2, the stress conjugate to eps1 on the path deps2 = R deps1."""
     return result["sigma1"] + R*result["sigma2"]
 
 
-def limit_state(result, R: float) -> int | None:
+def limit_state(result: Result, R: float) -> int | None:
     """Record of the peak of sigma1 + R sigma2 (a limit state of the proportional path), or
     None when the conjugate stress is still increasing at the end of the path."""
     c = conjugate_stress(result, R)
@@ -80,8 +87,9 @@ def limit_state(result, R: float) -> int | None:
     return i
 
 
-def response_envelope(point, magnitude: float = 1e-5, ndirs: int = 72,
-                      shear: bool = False, beta=None) -> dict[str, np.ndarray]:
+def response_envelope(point: MaterialPoint, magnitude: float = 1e-5, ndirs: int = 72,
+                      shear: bool = False,
+                      beta: Sequence[float] | None = None) -> dict[str, np.ndarray]:
     """Stress responses of a state to strain probes of equal size in all directions.
 
     The probes are deps = magnitude (cos beta, sin beta) in the (eps_11, eps_22) plane,
@@ -125,7 +133,7 @@ def response_envelope(point, magnitude: float = 1e-5, ndirs: int = 72,
             "d2w_unit": w/magnitude**2, "shear": shear}
 
 
-def negative_cone(envelope) -> list[tuple[float, float]]:
+def negative_cone(envelope: dict[str, np.ndarray]) -> list[tuple[float, float]]:
     """Angular intervals (deg, [start, end) on the probe grid) where d2W < 0 in a response
     envelope; empty when the second-order work is positive in every probed direction."""
     beta = np.degrees(envelope["beta"])

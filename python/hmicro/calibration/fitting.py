@@ -27,11 +27,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import sys
 import time
 import warnings
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -40,7 +41,10 @@ from .._errors import KernelError, UnitWarning
 from ..driver import DriverError, Result
 from ..io.labdata import VOCABULARY, LabTest
 from ..lab.executors import SerialExecutor, get_executor, progress_enabled
-from ..materials import HModel, MicroDirectional
+from ..materials import HModel, Material, MicroDirectional
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["fit", "Fit", "FitError", "FREE_PARAMETERS", "simulate_test"]
 
@@ -366,7 +370,7 @@ def _local_fit(task):
 
 
 # ------------------------------------------------------------------ the fit --
-def fit(material, tests: Sequence[LabTest], free: dict, weights: dict | None = None,
+def fit(material: Material, tests: Sequence[LabTest], free: dict, weights: dict | None = None,
         quantities: dict | Sequence[str] | None = None, executor: Any = None,
         multistart: int = 0, seed: int = 0, progress: bool | None = None,
         log_scale: Sequence[str] | None = None, diff_step: float = 1e-3,
@@ -762,7 +766,7 @@ class Fit:
                          else f"{f.name} = {float(v)!r}")
         return "\n".join(lines) + "\n"
 
-    def plot(self, path=None):
+    def plot(self, path: str | os.PathLike | None = None) -> Figure:
         """Data (markers) and model (lines) for every test and fitted quantity; saved to
         ``path`` when given. Returns the matplotlib figure."""
         import matplotlib

@@ -84,7 +84,8 @@ class DriverError(RuntimeError):
         The kernel error, if any.
     """
 
-    def __init__(self, step: int, step_name: str, increment: int, reason: str, cause=None):
+    def __init__(self, step: int, step_name: str, increment: int, reason: str,
+                 cause: BaseException | None = None):
         label = f"step {step}" + (f" ({step_name!r})" if step_name else "")
         super().__init__(f"{label}, increment {increment}: {reason}")
         self.step = step

@@ -22,10 +22,12 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 
+from ..materials.base import Material
 from .point import MaterialPoint
 
 __all__ = ["Result", "QUANTITIES", "QUANTITIES_3D", "STATE_QUANTITIES", "recorded_state"]
@@ -151,7 +153,8 @@ class Result:
                      "shear, order 11, 22, 33, 12, 13, 23; axial = x1, lateral = mean of x2 "
                      "and x3; p = tr(sigma)/3, q = sigma1 - sigma3")
 
-    def __init__(self, data: dict, meta: dict, snapshots: dict | None = None, material=None):
+    def __init__(self, data: dict, meta: dict, snapshots: dict | None = None,
+                 material: Material | None = None):
         self.data = {k: np.asarray(v) for k, v in data.items()}
         self.meta = dict(meta)
         self.snapshots = {int(k): np.asarray(v) for k, v in (snapshots or {}).items()}
@@ -170,7 +173,7 @@ class Result:
 
     # ------------------------------------------------------------ construction --
     @classmethod
-    def from_records(cls, material, stress: np.ndarray, strain: np.ndarray,
+    def from_records(cls, material: Material, stress: np.ndarray, strain: np.ndarray,
                      ddsdde: np.ndarray, hdr: np.ndarray, step: np.ndarray, iters: np.ndarray,
                      cuts: np.ndarray, snaps: dict, meta: dict,
                      tolerance: np.ndarray | None = None) -> "Result":
@@ -239,7 +242,7 @@ class Result:
                 f"fabric at {self.fabric_indices})")
 
     @property
-    def material(self):
+    def material(self) -> Material:
         """The material (rebuilt from the stored PROPS after loading from NPZ)."""
         if self._material is None:
             from ..materials import HModel, MicroDirectional
@@ -292,7 +295,7 @@ class Result:
     def scalar_names(self) -> list[str]:
         return [k for k, v in self.data.items() if v.ndim == 1]
 
-    def to_csv(self, path) -> None:
+    def to_csv(self, path: str | os.PathLike) -> None:
         """CSV: the header row first, then ``# key = value`` comment lines, then the data.
 
         Columns: one per scalar quantity and the raw Voigt stress and strain as stress_11 ...
@@ -334,7 +337,7 @@ class Result:
                 w.writerow([repr(float(x)) for x in row])
 
     @classmethod
-    def read_csv(cls, path) -> "Result":
+    def read_csv(cls, path: str | os.PathLike) -> "Result":
         """Read a file written by :meth:`to_csv` (no DDSDDE nor fabric snapshots)."""
         meta = {}
         lines = []
@@ -364,7 +367,7 @@ class Result:
         data.update(raw)
         return cls(data, meta)
 
-    def to_npz(self, path) -> None:
+    def to_npz(self, path: str | os.PathLike) -> None:
         """NPZ with every array, the metadata (JSON) and the kept states (fabric)."""
         arrays = {f"data/{k}": v for k, v in self.data.items()}
         for i, v in self.snapshots.items():
@@ -374,14 +377,14 @@ class Result:
         np.savez_compressed(path, **arrays)
 
     @classmethod
-    def from_npz(cls, path) -> "Result":
+    def from_npz(cls, path: str | os.PathLike) -> "Result":
         with np.load(path, allow_pickle=False) as z:
             data = {k[5:]: z[k] for k in z.files if k.startswith("data/")}
             snaps = {int(k[7:]): z[k] for k in z.files if k.startswith("statev/")}
             meta = json.loads(str(z["meta"]))
         return cls(data, meta, snaps)
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Write CSV or NPZ by the file suffix."""
         path = Path(path)
         if path.suffix == ".npz":

@@ -33,13 +33,15 @@ Every mistake raises :class:`LabDataError` naming the file, the line and the col
 from __future__ import annotations
 
 import csv
+import os
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
-from ..driver.results import QUANTITIES, QUANTITIES_3D, _comment_value
+from ..driver.results import QUANTITIES, QUANTITIES_3D, Result, _comment_value
 
 __all__ = ["LabTest", "LabDataError", "read_lab_test", "TEST_KINDS", "VOCABULARY",
            "parse_quantity"]
@@ -222,7 +224,8 @@ class LabTest:
 
     # ----------------------------------------------------------- construction --
     @classmethod
-    def from_result(cls, result, names=None, label: str = "") -> "LabTest":
+    def from_result(cls, result: Result, names: Sequence[str] | None = None,
+                    label: str = "") -> "LabTest":
         """The LabTest of a :class:`~hmicro.Result` of a :mod:`hmicro.lab` test (for
         synthetic data): ``names`` picks the quantities (default: all in the vocabulary)."""
         t = dict(result.meta.get("test") or {})
@@ -241,7 +244,7 @@ class LabTest:
                    {k: ("Pa" if VOCABULARY[k] == "stress" else "-") for k in data},
                    label or kind)
 
-    def to_csv(self, path, comment: str = "", units: dict | None = None,
+    def to_csv(self, path: str | os.PathLike, comment: str = "", units: dict | None = None,
                digits: int | None = None) -> None:
         """Write the lab-data layout.
 
@@ -285,9 +288,9 @@ def _split_header(cell: str) -> tuple[str, str | None]:
     return cell, None
 
 
-def read_lab_test(path, columns: dict | None = None, test: str | None = None,
-                  p0=None, label: str = "", delimiter: str | None = None,
-                  **conditions) -> LabTest:
+def read_lab_test(path: str | os.PathLike, columns: dict | None = None,
+                  test: str | None = None, p0: float | str | None = None, label: str = "",
+                  delimiter: str | None = None, **conditions) -> LabTest:
     """Read a lab-data CSV file into a :class:`LabTest` (layout: module docstring).
 
     Parameters

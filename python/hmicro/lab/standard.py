@@ -23,7 +23,8 @@ from typing import Sequence
 import numpy as np
 
 from .. import _options as _opt
-from ..driver import Driver, Step
+from ..driver import Driver, Result, Step
+from ..materials.base import Material
 
 __all__ = ["isotropic", "drained_biaxial", "undrained_biaxial", "proportional_strain",
            "oedometer", "cyclic", "drained_triaxial", "undrained_triaxial", "run_steps"]
@@ -36,7 +37,7 @@ def _p0(material, p0):
 
 
 def _is_3d(material) -> bool:
-    return not getattr(material, "two_dimensional", True)
+    return material.ntens == 6
 
 
 def _need_2d(material, test, instead):
@@ -81,8 +82,8 @@ def _fabric_indices(steps, fabric_at) -> list[int]:
     return idx
 
 
-def run_steps(material, steps, p0=None, fabric_at=(), test: dict | None = None,
-              **options):
+def run_steps(material: Material, steps: Sequence[Step], p0: float | None = None,
+              fabric_at: Sequence[float] = (), test: dict | None = None, **options) -> Result:
     """Run driver steps from the isotropic state p0; ``fabric_at`` as axial strains."""
     p0 = _p0(material, p0)
     drv = Driver(material, p0=p0, **options)
@@ -93,8 +94,8 @@ def run_steps(material, steps, p0=None, fabric_at=(), test: dict | None = None,
     return res
 
 
-def isotropic(material, p0=None, p1: float = 400e3, steps: int = 100, unload: bool = False,
-              **options):
+def isotropic(material: Material, p0: float | None = None, p1: float = 400e3, steps: int = 100,
+              unload: bool = False, **options) -> Result:
     """Isotropic compression from p0 to p1 (sigma1 = sigma2, and sigma3 for a 3D material; no
     shear strain), optionally unloaded back to p0 in as many increments."""
     p0 = _p0(material, p0)
@@ -112,9 +113,10 @@ def isotropic(material, p0=None, p1: float = 400e3, steps: int = 100, unload: bo
                                                   unload=unload), **options)
 
 
-def drained_biaxial(material, p0=None, axial_strain: float = 0.10, steps: int = 1000,
-                    extension: bool = False, unload_reload: float | None = None,
-                    unload_steps: int | None = None, fabric_at=(), **options):
+def drained_biaxial(material: Material, p0: float | None = None, axial_strain: float = 0.10,
+                    steps: int = 1000, extension: bool = False,
+                    unload_reload: float | None = None, unload_steps: int | None = None,
+                    fabric_at: Sequence[float] = (), **options) -> Result:
     """Drained biaxial test: axial strain control, lateral stress held at p0, no shear.
 
     Parameters
@@ -150,8 +152,9 @@ def drained_biaxial(material, p0=None, axial_strain: float = 0.10, steps: int = 
     return run_steps(material, st, p0, fabric_at=fabric_at, test=test, **options)
 
 
-def undrained_biaxial(material, p0=None, axial_strain: float = 0.05, steps: int = 500,
-                      extension: bool = False, fabric_at=(), **options):
+def undrained_biaxial(material: Material, p0: float | None = None, axial_strain: float = 0.05,
+                      steps: int = 500, extension: bool = False, fabric_at: Sequence[float] = (),
+                      **options) -> Result:
     """Undrained (isochoric) biaxial test: deps_1 + deps_2 = 0, axial strain control."""
     _need_2d(material, "undrained_biaxial", "undrained_triaxial")
     p0 = _p0(material, p0)
@@ -164,8 +167,9 @@ def undrained_biaxial(material, p0=None, axial_strain: float = 0.05, steps: int 
     return run_steps(material, st, p0, fabric_at=fabric_at, test=test, **options)
 
 
-def proportional_strain(material, p0=None, R: float = -1.0, axial_strain: float = 0.05,
-                        steps: int = 500, fabric_at=(), **options):
+def proportional_strain(material: Material, p0: float | None = None, R: float = -1.0,
+                        axial_strain: float = 0.05, steps: int = 500,
+                        fabric_at: Sequence[float] = (), **options) -> Result:
     """Proportional strain path deps_2 = R deps_1 after isotropic loading (paper Fig. 15);
     R = -1 is the undrained (isochoric) test. The conjugate stress is sigma1 + R sigma2."""
     p0 = _p0(material, p0)
@@ -177,9 +181,9 @@ def proportional_strain(material, p0=None, R: float = -1.0, axial_strain: float 
     return run_steps(material, st, p0, fabric_at=fabric_at, test=test, **options)
 
 
-def oedometer(material, p0=None, axial_strain: float = 0.01, steps: int = 200,
-              unload_to: float | None = None, unload_steps: int | None = None,
-              fabric_at=(), **options):
+def oedometer(material: Material, p0: float | None = None, axial_strain: float = 0.01,
+              steps: int = 200, unload_to: float | None = None, unload_steps: int | None = None,
+              fabric_at: Sequence[float] = (), **options) -> Result:
     """Oedometric compression (lateral strain zero: 22, and 33 for a 3D material), optionally
     unloaded to the axial stress ``unload_to`` (stress control on sigma1, lateral strain still
     zero)."""
@@ -200,8 +204,9 @@ def oedometer(material, p0=None, axial_strain: float = 0.01, steps: int = 200,
     return run_steps(material, st, p0, fabric_at=fabric_at, test=test, **options)
 
 
-def cyclic(material, p0=None, amplitude: float = 0.002, cycles: int = 3,
-           steps_per_cycle: int = 200, drained: bool = True, fabric_at=(), **options):
+def cyclic(material: Material, p0: float | None = None, amplitude: float = 0.002,
+           cycles: int = 3, steps_per_cycle: int = 200, drained: bool = True,
+           fabric_at: Sequence[float] = (), **options) -> Result:
     """Axial-strain cycles 0 -> +a -> -a -> ... -> 0 (``cycles`` full cycles), lateral stress
     held at p0 (drained) or isochoric (undrained)."""
     p0 = _p0(material, p0)
@@ -221,9 +226,10 @@ def cyclic(material, p0=None, amplitude: float = 0.002, cycles: int = 3,
 
 
 # ------------------------------------------------------------------ 3D tests --
-def drained_triaxial(material, p0=None, axial_strain: float = 0.10, steps: int = 1000,
-                     extension: bool = False, unload_reload: float | None = None,
-                     unload_steps: int | None = None, fabric_at=(), **options):
+def drained_triaxial(material: Material, p0: float | None = None, axial_strain: float = 0.10,
+                     steps: int = 1000, extension: bool = False,
+                     unload_reload: float | None = None, unload_steps: int | None = None,
+                     fabric_at: Sequence[float] = (), **options) -> Result:
     """Drained axisymmetric triaxial test of a 3D material: axial strain control on 11,
     lateral stresses sigma_22 = sigma_33 held at p0, no shear strain.
 
@@ -253,8 +259,9 @@ def drained_triaxial(material, p0=None, axial_strain: float = 0.10, steps: int =
     return run_steps(material, st, p0, fabric_at=fabric_at, test=test, **options)
 
 
-def undrained_triaxial(material, p0=None, axial_strain: float = 0.05, steps: int = 500,
-                       extension: bool = False, fabric_at=(), **options):
+def undrained_triaxial(material: Material, p0: float | None = None, axial_strain: float = 0.05,
+                       steps: int = 500, extension: bool = False,
+                       fabric_at: Sequence[float] = (), **options) -> Result:
     """Undrained (isochoric) axisymmetric triaxial test of a 3D material: axial strain
     control, deps_22 = deps_33 and deps_11 + deps_22 + deps_33 = 0 (so eps_3 = -eps_1/2), no
     shear strain."""

@@ -32,6 +32,7 @@ import csv
 import dataclasses
 import itertools
 import math
+import os
 from typing import Any, Sequence
 
 import numpy as np
@@ -40,6 +41,7 @@ from .._errors import KernelError
 from ..analysis import stability
 from ..driver import Driver, DriverError
 from ..driver.results import _comment_value
+from ..materials.base import Material
 from . import standard as lab
 from .executors import get_executor
 
@@ -139,7 +141,8 @@ class SweepTable:
     test : str, the lab test; ``kwargs`` its arguments; ``executor`` where it ran.
     """
 
-    def __init__(self, params, columns, test, kwargs, material, executor="", wall_time=0.0):
+    def __init__(self, params: list[str], columns: dict[str, np.ndarray], test: str,
+                 kwargs: dict, material: Material, executor: str = "", wall_time: float = 0.0):
         self.params = list(params)
         self.columns = columns
         self.test = test
@@ -161,12 +164,12 @@ class SweepTable:
     def rows(self) -> list[dict]:
         return [{k: self.columns[k][i] for k in self.columns} for i in range(len(self))]
 
-    def to_pandas(self):
+    def to_pandas(self) -> "pandas.DataFrame":  # noqa: F821 (pandas is optional)
         """A pandas DataFrame of the table (pandas must be installed)."""
         import pandas as pd
         return pd.DataFrame({k: list(v) for k, v in self.columns.items()})
 
-    def to_csv(self, path) -> None:
+    def to_csv(self, path: str | os.PathLike) -> None:
         """CSV: the header row, ``# key = value`` comment lines (no commas), the rows."""
         names = list(self.columns)
         with open(path, "w", newline="") as fh:
@@ -231,7 +234,8 @@ def _check_arguments(test: str, kwargs: dict) -> None:
                              f"{', '.join(sorted(known))}")
 
 
-def sweep(material, test: str, params: dict | None = None, points: Sequence[dict] | None = None,
+def sweep(material: Material, test: str, params: dict | None = None,
+          points: Sequence[dict] | None = None,
           executor: Any = None, progress: bool | None = None, batch: int | None = None,
           **test_kwargs) -> SweepTable:
     """Run ``test`` (a :mod:`hmicro.lab` function name) for every point and summarise.
