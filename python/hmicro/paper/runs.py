@@ -42,7 +42,7 @@ def phi_mobilised(q, p):
 
 
 def dilatancy_angle(res, at: float) -> float:
-    """Dilatancy angle (deg) at axial strain ``at``: sin psi = -deps_v/|deps_1 - deps_2|."""
+    """Dilatancy angle (deg) at axial strain ``at``: ``sin psi = -deps_v/|deps_1 - deps_2|``."""
     i = res.index_of("axial_strain", at)
     i = min(max(i, 1), len(res) - 1)
     dv = res.volumetric_strain[i] - res.volumetric_strain[i - 1]
