@@ -82,3 +82,15 @@ def load_testing_module():
         pytest.skip("hmicro._testing not built: install with -Csetup-args=-Dtesting=true "
                     "(scripts/setup.sh test does)", allow_module_level=True)
     return _testing
+
+
+#: the per-direction STATEV blocks of the H-model, in the kernel's order (cos alpha, sin alpha,
+#: T1, l1, l2 of every hexagon)
+HEXAGON_BLOCKS = ("COSA", "SINA", "T1", "L1", "L2")
+
+
+def hexagon_state(point):
+    """(5, ndir) array of the raw hexagon state of an H-model point, read by name from the
+    material's STATEV layout (rows: cos, sin, T1, l1, l2)."""
+    lay = point.material.layout
+    return np.stack([point.statev[lay.block(b)] for b in HEXAGON_BLOCKS])

@@ -131,7 +131,7 @@ def test_nothing_cites_outside_material():
     ("Length scale", "length-scale"),
     ("Plane strain in a 3D host", "plane-strain-in-a-3d-host"),
     ("Table 1 and section 2.3, reproduced", "table-1-and-section-23-reproduced"),
-    ("Tests (`tests/models/test_microdir.py`)", "tests-teststest_microdirpy"),
+    ("Tests (`tests/models/test_microdir.py`)", "tests-testsmodelstest_microdirpy"),
 ])
 def test_slug_rule(title, slug):
     """The slug rule is GitHub's (checked on headings of these pages)."""

@@ -117,7 +117,7 @@ def test_kernel_error_is_reported_with_step(mat):
     """A non-recoverable kernel error (a state that belongs to another direction count) is
     not cut back: DriverError at once, naming step and increment, the StateError as cause."""
     d = Driver(mat, p0=P0)
-    d.point.statev[2] = 35.0                 # NDIR entry of the state no longer matches
+    d.point.statev[mat.layout.index("NDIR")] = 35.0    # the state's NDIR no longer matches
     with pytest.raises(DriverError) as info:
         d.run([Step("ESE", (0.001, P0, 0), 5, name="load")])
     err = info.value

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import drained_biaxial_states, load_testing_module
+from conftest import drained_biaxial_states, hexagon_state, load_testing_module
 
 _testing = load_testing_module()
 
@@ -13,16 +13,15 @@ _testing = load_testing_module()
 def hexagon_states(mat):
     """Hexagon states (cos, sin, T1, l1, l2) met along a drained biaxial test and a sheared,
     unloaded path: sticking, sliding both ways, open hexagons of both kinds."""
-    n = mat.ndir
     rows = []
     for k, point in enumerate(drained_biaxial_states(mat, 200e3, 0.04, 40)):
         if k % 5 == 0:
-            rows.append(point.statev[7:7 + 5*n].reshape(5, n))
+            rows.append(hexagon_state(point))
     p = hmicro.MaterialPoint(mat, p0=200e3)
     for k in range(60):
         p.update([-1e-4, 2e-5, 0, 1.5e-4] if k < 40 else [5e-5, -1e-5, 0, -1e-4])
         if k % 10 == 9:
-            rows.append(p.statev[7:7 + 5*n].reshape(5, n))
+            rows.append(hexagon_state(p))
     return np.hstack(rows)
 
 

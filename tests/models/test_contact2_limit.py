@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import fd_tangent, load_testing_module
+from conftest import fd_tangent, hexagon_state, load_testing_module
 
 _testing = load_testing_module()
 
@@ -26,8 +26,7 @@ def material(phi_g=80.0, alpha0=30.0, **kw):
 
 def hexagons(point):
     """(cos, sin, T1, d1, d2) of every hexagon from the raw STATEV (Eqs 15-16)."""
-    n = point.material.ndir
-    c, s, t1, l1, l2 = (point.statev[7 + i*n:7 + (i + 1)*n] for i in range(5))
+    c, s, t1, l1, l2 = hexagon_state(point)
     d1 = l2/(2*s)
     return c, s, t1, d1, l1 - 2*d1*c
 
@@ -157,8 +156,7 @@ def test_batch_and_scalar_solves_agree_with_contact2_open(size):
     open (s1 = 0 < s2, not open), and those are the scalar solve's bit for bit (the batch
     accepts only roots with both contacts closed)."""
     mat = material()
-    n = mat.ndir
-    st = np.hstack([p.statev[7:7 + 5*n].reshape(5, n).copy()
+    st = np.hstack([hexagon_state(p)
                     for k, p in enumerate(shear(mat, 1e-5, 120)) if k >= 30])
     rng = np.random.default_rng(int(-np.log10(size)))
     m = st.shape[1]

@@ -160,7 +160,7 @@ def test_tangent_equals_finite_difference(case):
         for d in sym_path(rng, 20):
             pt.update(d)
         de = 1e-3*rng.standard_normal(6)
-        assert pt.fraction_sliding > 0.1 and pt.statev[7] > 0.05
+        assert pt.fraction_sliding > 0.1 and pt.statev[pt.material.layout.index("FRAC_CONE")] > 0.05
     else:
         for _ in range(20):
             pt.update([-1e-3, 6e-4, 6e-4, 0, 0, 0])
@@ -269,11 +269,11 @@ def test_forces_admissible_on_random_paths():
     pt = hmicro.MaterialPoint(material(ndir=73))
     for d in sym_path(rng, 60, scale=2e-3, bias=(1.5, -0.5, -0.3)):
         pt.update(d)
-        # the raw state (STATEV blocks GN, GT1, GT2 after the 18 header entries), not the
+        # the raw state (STATEV blocks GN, GT1, GT2 after the header entries), not the
         # fabric output (which clamps): a gap (GN <= 0) carries no tangential force, a closed
         # contact stays inside the Coulomb cone of its own normal force
-        nd = pt.material.ndir
-        raw_gn, gt1, gt2 = (pt.statev[18 + i*nd:18 + (i + 1)*nd] for i in range(3))
+        lay = pt.material.layout
+        raw_gn, gt1, gt2 = (pt.statev[lay.block(b)] for b in ("GN", "GT1", "GT2"))
         gt = np.hypot(gt1, gt2)
         gap = raw_gn <= 0
         assert np.all(gt[gap] == 0)
@@ -526,7 +526,7 @@ def test_umat_library_equals_python_path():
     pt = hmicro.MaterialPoint(mat, ntens=6)
     for _ in range(30):
         pt.update(inc)
-    assert pt.fraction_sliding > 0 and pt.statev[7] > 0
+    assert pt.fraction_sliding > 0 and pt.statev[pt.material.layout.index("FRAC_CONE")] > 0
     np.testing.assert_array_equal(s, pt.stress)
     np.testing.assert_array_equal(sv, pt.statev)
     np.testing.assert_array_equal(dd, pt.ddsdde)

@@ -65,7 +65,7 @@ def test_weights_follow_the_law():
     point = loaded(mat, n, d)
     th = np.pi*np.arange(36)/36
     en = -(np.cos(th)**2*d[0] + np.sin(th)**2*d[1] + np.sin(th)*np.cos(th)*d[3])  # compression > 0
-    w = point.statev[7 + 15*36:].reshape(3, 36).sum(axis=0)
+    w = point.statev[mat.layout.block("W")].reshape(3, 36).sum(axis=0)
     np.testing.assert_allclose(w, np.exp(10.0*n*en), rtol=1e-12)
 
 
@@ -78,7 +78,8 @@ def test_tangent_with_renewal(steps, deps):
     """DDSDDE (with the weight sensitivities) equals a central finite difference of the
     update, h = 1e-8, to 1e-6 relative."""
     point = loaded(renewal(), steps)
-    assert np.count_nonzero(point.statev[7 + 15*36 + 36:7 + 15*36 + 72]) > 0, "no renewed cohort"
+    renewed = point.statev[point.material.layout.block("W", cohort=2)]
+    assert np.count_nonzero(renewed) > 0, "no renewed cohort"
     assert_tangent(point, np.array(deps, dtype=float), rtol=1e-6)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import fd_tangent, load_testing_module
+from conftest import fd_tangent, hexagon_state, load_testing_module
 
 _testing = load_testing_module()
 
@@ -28,8 +28,8 @@ def raw_forces(point):
     """Forces from the raw STATEV (cos, sin, T1, l1, l2 of every hexagon; Eqs 15-18), signed
     (not clamped at zero), with the mask of hexagons whose contacts can close."""
     m = point.material
-    d0, n = 2*m.rg, m.ndir
-    c, s, t1, l1, l2 = (point.statev[7 + i*n:7 + (i + 1)*n] for i in range(5))
+    d0 = 2*m.rg
+    c, s, t1, l1, l2 = hexagon_state(point)
     d1 = l2/(2*s)
     d2 = l1 - 2*d1*c
     closed = l2**2 + (l1 - d0)**2 < 4*d0**2
@@ -153,8 +153,7 @@ def test_tangent_on_the_side_limit(de_sub, step, deps):
 def hexagon_states(mat):
     """Hexagon states (cos, sin, T1, l1, l2) along the drained extension, before, across and
     after the onset of the side-force limit."""
-    n = mat.ndir
-    rows = [p.statev[7:7 + 5*n].reshape(5, n).copy()
+    rows = [hexagon_state(p)
             for k, p in enumerate(drained_extension(mat, 1e-4, 40)) if k >= 10]
     return np.hstack(rows)
 
@@ -202,7 +201,7 @@ def test_batch_fast_path_is_unchanged_away_from_the_side_limit():
     p = hmicro.MaterialPoint(mat, p0=P0)
     for _ in range(10):
         p.update([-1e-4, 4e-5, 0, 2e-5])
-    c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in p.statev[7:7 + 5*36].reshape(5, 36))
+    c0, s0, t0, l1, l2 = (np.ascontiguousarray(x) for x in hexagon_state(p))
     rng = np.random.default_rng(3)
     en, et = 1e-5*rng.uniform(-1, 1, 36), 1e-5*rng.uniform(-1, 1, 36)
     rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(20.0)),
