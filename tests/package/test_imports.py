@@ -142,6 +142,6 @@ def test_one_module_imports_the_compiled_kernel():
 
 def test_the_kernel_layer_imports_nothing_above_it():
     allowed = {"hmicro._kernel", "hmicro._errors", "hmicro.kernel", "hmicro.kernel.api",
-               "hmicro.kernel.layout"}
-    for name in ("hmicro.kernel", "hmicro.kernel.api", "hmicro.kernel.layout"):
+               "hmicro.kernel.layouts"}
+    for name in ("hmicro.kernel", "hmicro.kernel.api", "hmicro.kernel.layouts"):
         assert GRAPH[name] <= allowed, (name, GRAPH[name] - allowed)

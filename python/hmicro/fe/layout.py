@@ -2,7 +2,7 @@
 Markdown or plain text: ``hmicro layout --markdown [--ndir N]``."""
 from __future__ import annotations
 
-from ..kernel.layout import Entry
+from ..kernel.layouts import Entry
 from ..materials import HModel
 
 __all__ = ["props_table", "statev_table", "deck_snippet", "layout_markdown"]

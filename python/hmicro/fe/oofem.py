@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..kernel.layout import header_index
+from ..kernel.layouts import header_index
 from ..materials import MODEL_HMICRO
 
 __all__ = ["OofemError", "available", "single_element_deck", "run", "result"]

@@ -2,7 +2,7 @@
 status codes turned into exceptions. No physics here.
 
 This is the one module of the package that imports ``hmicro._kernel``: every other module
-reaches the kernel through the functions below (or :mod:`hmicro.kernel.layout`, built on
+reaches the kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on
 them).
 """
 from __future__ import annotations

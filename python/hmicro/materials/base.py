@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import _units
 from ..kernel import api as K
-from ..kernel.layout import Layout, layout_for
+from ..kernel.layouts import Layout, layout_for
 
 __all__ = ["Material", "MaterialBase", "MODEL_HMICRO", "MODEL_MICRODIR"]
 

@@ -7,7 +7,7 @@ import re
 import numpy as np
 
 from ...driver.results import STATE_QUANTITIES, Result
-from ...kernel.layout import header_index
+from ...kernel.layouts import header_index
 from ...materials import MODEL_HMICRO
 
 #: the Result quantities the decks' SDV output gives (the H-model's header), in column order
