@@ -77,7 +77,7 @@ def test_unknown_names_are_refused_with_the_model():
     with pytest.raises(KeyError, match="no PROPS entry 'ALPHA0'"):
         lay.props_index("ALPHA0")
     with pytest.raises(AttributeError, match="void_ratio"):
-        hmicro.MaterialPoint(MATERIALS["microdir"](), p0=200e3).void_ratio
+        _ = hmicro.MaterialPoint(MATERIALS["microdir"](), p0=200e3).void_ratio
 
 
 @pytest.mark.parametrize("model, ndir", [(1, 12), (1, 90), (2, 13), (2, 151)])
