@@ -7,6 +7,7 @@ them).
 """
 from __future__ import annotations
 
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -54,12 +55,16 @@ def check(status: int, info, props, context: str = "") -> None:
 
 def prop_table(model: int) -> list[tuple[str, str, str]]:
     """(name, unit, description) of every PROPS entry of a model, from the kernel's table."""
-    n = nprops(model)
+    return list(_prop_table(int(model)))
+
+
+@cache
+def _prop_table(model: int) -> tuple[tuple[str, str, str], ...]:
     rows = []
-    for i in range(1, n + 1):
+    for i in range(1, nprops(model) + 1):
         name, unit, desc = _kernel.hm_prop_info(model, i)
         rows.append((_str(name), _str(unit), _str(desc)))
-    return rows
+    return tuple(rows)
 
 
 def state_name_coh(i: int, ndir: int, ncoh: int) -> str:

@@ -93,6 +93,19 @@ class MaterialBase:
     #: PROPS names whose constructor keyword is not the lower-case name
     _KEYWORDS: dict[str, str] = {}
 
+    @property
+    def props(self) -> np.ndarray:
+        """PROPS vector for the UMAT: the value of each of the kernel's PROPS names (the
+        constructor's keyword of that name; :meth:`prop_names`), in the kernel's order."""
+        return np.array([self.model if n == "MODEL" else
+                         getattr(self, self._KEYWORDS.get(n, n.lower()))
+                         for n in self._props_names()], dtype=np.float64)
+
+    def _props_names(self) -> list[str]:
+        """The PROPS names this material writes (all of the kernel's, unless a model leaves
+        optional trailing entries out)."""
+        return [row[0] for row in self.prop_table()]
+
     @classmethod
     def from_props(cls, props: Sequence[float]):
         """The material of a PROPS vector, by the kernel's PROPS names (the constructor's

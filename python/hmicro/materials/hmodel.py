@@ -74,15 +74,13 @@ class HModel(MaterialBase):
         args.update(overrides)
         return cls(**args)
 
-    @property
-    def props(self) -> np.ndarray:
-        """PROPS vector for the UMAT (see :meth:`prop_names`)."""
-        base = [self.model, self.kn, self.kt, self.phi_g, self.alpha0, self.rg,
-                self.ndir, self.p0, self.de_sub, self.de_max]
-        # the paper model keeps its 10 entries (decks unchanged); renewal adds PROPS 11, 12
-        if self.lambda_h != 0 or self.alpha_birth != 0:
-            base += [self.lambda_h, self.alpha_birth]
-        return np.array(base, dtype=np.float64)
+    def _props_names(self) -> list[str]:
+        # the paper model keeps its 10 entries (decks unchanged); renewal adds LAMBDA_H and
+        # ALPHA_BIRTH
+        names = [row[0] for row in self.prop_table()]
+        if self.lambda_h == 0 and self.alpha_birth == 0:
+            names = [n for n in names if n not in ("LAMBDA_H", "ALPHA_BIRTH")]
+        return names
 
     @property
     def ncoh(self) -> int:

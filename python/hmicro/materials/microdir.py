@@ -66,13 +66,6 @@ class MicroDirectional(MaterialBase):
         args.update(overrides)
         return cls(**args)
 
-    @property
-    def props(self) -> np.ndarray:
-        """PROPS vector for the UMAT (see :meth:`prop_names`)."""
-        return np.array([self.model, self.kn, self.kt, self.phi_g, self.theta_e, self.dens,
-                         self.lam, self.ndir, self.p0, self.de_sub, self.de_max],
-                        dtype=np.float64)
-
     @staticmethod
     def rules() -> dict[int, int]:
         """Available direction counts and the polynomial degree of each rule."""
