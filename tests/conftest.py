@@ -15,7 +15,7 @@ def pytest_report_header(config):
     except Exception as exc:                      # the header must never fail the run
         return f"hmicro: CalculiX cache not checked ({exc})"
     if exe is None:
-        return ("hmicro: no cached CalculiX build for this kernel: tests/test_calculix.py "
+        return ("hmicro: no cached CalculiX build for this kernel: tests/hosts/test_calculix.py "
                 "builds it first (about 70-90 s on 2 cores, then cached)")
     return f"hmicro: CalculiX build cached at {exe}"
 
@@ -82,3 +82,15 @@ def load_testing_module():
         pytest.skip("hmicro._testing not built: install with -Csetup-args=-Dtesting=true "
                     "(scripts/setup.sh test does)", allow_module_level=True)
     return _testing
+
+
+#: the per-direction STATEV blocks of the H-model, in the kernel's order (cos alpha, sin alpha,
+#: T1, l1, l2 of every hexagon)
+HEXAGON_BLOCKS = ("COSA", "SINA", "T1", "L1", "L2")
+
+
+def hexagon_state(point):
+    """(5, ndir) array of the raw hexagon state of an H-model point, read by name from the
+    material's STATEV layout (rows: cos, sin, T1, l1, l2)."""
+    lay = point.material.layout
+    return np.stack([point.statev[lay.block(b)] for b in HEXAGON_BLOCKS])

@@ -1,0 +1,201 @@
+"""One material point driven through the UMAT translation layer of the kernel."""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import _units
+from ..kernel import api as K
+from ..materials.base import Material
+
+__all__ = ["MaterialPoint"]
+
+_LAYOUT = {4: (3, 1), 6: (3, 3)}
+
+
+class MaterialPoint:
+    """A material point: stress, strain and state variables, updated by UMAT calls.
+
+    Conventions are the UMAT's: tension positive, Voigt order 11, 22, 33, 12 (NTENS = 4, plane
+    strain) or 11, 22, 33, 12, 13, 23 (NTENS = 6), engineering shear strains.
+
+    Parameters
+    ----------
+    material : HModel or MicroDirectional
+        The material.
+    stress : array_like, optional
+        Initial stress (tension positive, NTENS components). The hexagons are initialised from
+        its in-plane part, as an FE host's geostatic stress would be.
+    p0 : float, optional
+        Initial isotropic pressure (compression positive, > 0); used when ``stress`` is not
+        given. Defaults to the material's ``p0``. A pressure that is not > 0 is refused
+        (ValueError): the point never starts from a pressure that was not given.
+        An all-zero ``stress`` follows the UMAT rule for hosts without initial conditions:
+        the kernel starts from the material's P0 (refused when that is 0).
+    ntens : int, optional
+        4 (plane strain; axisymmetric for a 3D material) or 6 (3D, or 3D-expanded plane strain
+        as CalculiX passes). Default: 4 for the 2D H-model, 6 for a 3D material.
+
+    Raises
+    ------
+    ConfigurationError, InitialStateError
+        When the material or the initial state is not admissible (the kernel's message).
+    ValueError
+        When neither ``p0`` nor ``stress`` is given and the material's ``p0`` is 0, or when
+        ``p0`` is not a positive finite number.
+
+    Warns
+    -----
+    UnitWarning
+        When the pressure and the contact stiffness look like different units (200 typed
+        for 200 kPa in Pa, say).
+    """
+
+    def __init__(self, material: Material, stress: ArrayLike | None = None,
+                 p0: float | None = None, ntens: int | None = None):
+        if ntens is None:
+            ntens = material.ntens
+        if ntens not in _LAYOUT:
+            raise ValueError(f"ntens must be 4 or 6, not {ntens}")
+        self.material = material
+        self.ntens = ntens
+        self._ndi, self._nshr = _LAYOUT[ntens]
+        self._props = np.ascontiguousarray(material.props, dtype=np.float64)
+        if stress is None:
+            if p0 is None:
+                p = float(material.p0)
+                if not p > 0:
+                    raise ValueError("MaterialPoint: no initial pressure: give p0 (> 0, "
+                                     "compression positive) or stress, or a material with "
+                                     f"p0 > 0 ({type(material).__name__}.p0 = {material.p0:g})")
+            else:
+                try:
+                    p = float(p0)
+                except (TypeError, ValueError):
+                    p = float("nan")
+                if isinstance(p0, (bool, str)) or not (p > 0 and np.isfinite(p)):
+                    raise ValueError(f"MaterialPoint: p0 = {p0!r} is not a confining "
+                                     "pressure: give a finite p0 > 0 (compression positive, "
+                                     "in the material's stress unit)")
+            stress = np.zeros(ntens)
+            stress[:3] = -p
+        self.stress = np.array(stress, dtype=np.float64)
+        if self.stress.shape != (ntens,):
+            raise ValueError(f"stress must have {ntens} components, got shape {self.stress.shape}")
+        pm = -float(np.mean(self.stress[:3]))
+        if pm > 0 and pm != material.p0:
+            _units.check_pressure(material, pm, "p0", stacklevel=3)
+        self.statev = np.zeros(material.nstatv, dtype=np.float64)
+        self.strain = np.zeros(ntens, dtype=np.float64)
+        self.ddsdde = np.zeros((ntens, ntens), order="F")
+        self.nsub = 0
+        # The first call builds the state from the stress and applies a zero increment.
+        self.update(np.zeros(ntens))
+
+    # ------------------------------------------------------------------ updates --
+    def update(self, dstrain: ArrayLike, commit: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """One UMAT call with the Voigt strain increment ``dstrain``.
+
+        Returns
+        -------
+        stress : ndarray
+            New stress (tension positive).
+        ddsdde : ndarray
+            Consistent tangent d stress / d strain (NTENS x NTENS).
+
+        With ``commit=False`` the point is left unchanged (a trial for Newton iterations).
+        Raises a :class:`~hmicro.KernelError` subclass on failure; the point is then unchanged.
+        """
+        stress, statev, ddsdde, nsub = self._call(dstrain)
+        if commit:
+            self.stress = stress
+            self.statev = statev
+            self.strain = self.strain + dstrain
+            self.ddsdde = ddsdde
+            self.nsub = nsub
+            # the point keeps these arrays: the caller gets its own
+            return stress.copy(), ddsdde.copy(order="K")
+        return stress, ddsdde
+
+    def trial(self, dstrain: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Stress, tangent and state after ``dstrain`` without changing the point."""
+        stress, statev, ddsdde, _ = self._call(dstrain)
+        return stress, ddsdde, statev
+
+    def _call(self, dstrain):
+        """One kernel call on copies of the state: (stress, statev, ddsdde, nsub), new arrays
+        (the copies are made by the compiled wrapper, hm_trial)."""
+        dstrain = np.ascontiguousarray(dstrain, dtype=np.float64)
+        if dstrain.shape != (self.ntens,):
+            raise ValueError(f"dstrain must have {self.ntens} components, got {dstrain.shape}")
+        stress, statev, ddsdde, nsub, status, info = K.trial(
+            self.stress, self.statev, dstrain, self._props, self._ndi, self._nshr)
+        if status != 0:
+            K.check(status, info, self._props, "material point update")
+        return stress, statev, ddsdde, nsub
+
+    def set_state(self, stress: ArrayLike, statev: ArrayLike, strain: ArrayLike,
+                  ddsdde: ArrayLike | None = None) -> None:
+        """Overwrite the point's state (used by drivers to commit a converged trial)."""
+        self.stress = np.array(stress, dtype=np.float64)
+        self.statev = np.array(statev, dtype=np.float64)
+        self.strain = np.array(strain, dtype=np.float64)
+        if ddsdde is not None:
+            self.ddsdde = np.array(ddsdde)
+
+    def copy(self) -> "MaterialPoint":
+        """An independent copy (same material)."""
+        new = object.__new__(MaterialPoint)
+        new.__dict__.update(self.__dict__)
+        for key in ("stress", "statev", "strain", "ddsdde"):
+            setattr(new, key, getattr(self, key).copy())
+        return new
+
+    # -------------------------------------------------------------- observables --
+    def _header(self, name: str, what: str) -> float:
+        """STATEV entry ``name`` of the material's layout (AttributeError naming ``what``
+        when the model has no such entry)."""
+        try:
+            i = self.material.layout.index(name)
+        except KeyError:
+            raise AttributeError(f"{what}: the {type(self.material).__name__} state has no "
+                                 f"{name} entry") from None
+        return float(self.statev[i])
+
+    @property
+    def void_ratio(self) -> float:
+        """Global void ratio of the hexagon assembly (H-model only; STATEV VOID_RATIO)."""
+        return self._header("VOID_RATIO", "void_ratio (the microdirectional model has none: "
+                                          "see contact_number)")
+
+    @property
+    def contact_number(self) -> float:
+        """Microdirectional model: number of contacts relative to the initial state
+        (STATEV NCONT)."""
+        return self._header("NCONT", "contact_number (microdirectional model only)")
+
+    @property
+    def fraction_sliding(self) -> float:
+        """Fraction of hexagons whose contact 1 slides (STATEV FRAC_SLIDE)."""
+        return self._header("FRAC_SLIDE", "fraction_sliding")
+
+    @property
+    def fraction_open(self) -> float:
+        """Fraction of hexagons with an open contact, carrying no force (STATEV FRAC_OPEN)."""
+        return self._header("FRAC_OPEN", "fraction_open")
+
+    def fabric(self) -> dict[str, np.ndarray]:
+        """Per-direction state (the material's :meth:`fabric` of the point's STATEV).
+
+        H-model: ``theta`` and ``alpha`` (rad), forces ``n1``, ``t1``, ``n2`` (compression
+        positive), branch lengths ``d1``, ``d2``, ``regime`` (0 stick, +1/-1 sliding, 2 open)
+        and hexagon void ratio ``e``.
+
+        Microdirectional model: directions ``n`` (ndir x 3), weights ``w``, scaled force
+        vectors ``g`` (ndir x 3, stress units, g = 2 r_g N_v F), signed normal force ``gn``
+        (negative: gap), relative density ``omega``, ``regime`` (0 stick, 1 sliding, 2 open)
+        and ``in_cone`` (fraction of the direction's cell inside the extinction cone)."""
+        return self.material.fabric(self.statev)
+
+    def __repr__(self) -> str:
+        return f"MaterialPoint({self.material!r}, stress={self.stress.tolist()})"

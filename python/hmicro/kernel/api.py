@@ -1,0 +1,180 @@
+"""Thin, typed access to the compiled kernel (``hmicro._kernel``): string decoding and
+status codes turned into exceptions. No physics here.
+
+This is the one module of the package that imports ``hmicro._kernel``: every other module
+reaches the kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on
+them).
+"""
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from .. import _kernel
+from .._errors import error_class
+
+__all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
+           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "update",
+           "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
+           "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
+
+#: point-driver status codes of the kernel (fortran/driver/hm_pointdriver.f90)
+DRV_NO_CONVERGENCE, DRV_SINGULAR = 101, 102
+
+
+def _str(x) -> str:
+    if isinstance(x, bytes):
+        x = x.decode("ascii", "replace")
+    return str(x).strip()
+
+
+def status_info(status: int) -> tuple[str, bool]:
+    """Name of a status code and whether it is recoverable."""
+    name, rec = _kernel.hm_status_info(int(status))
+    return _str(name), bool(rec)
+
+
+def message(status: int, info, props) -> str:
+    """The kernel's message for a status code."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    return _str(_kernel.hm_message(int(status), np.asarray(info, dtype=np.float64), props))
+
+
+def check(status: int, info, props, context: str = "") -> None:
+    """Raise the exception matching a non-zero status code."""
+    if status == 0:
+        return
+    name, rec = status_info(status)
+    msg = message(status, info, props)
+    if context:
+        msg = f"{context}: {msg}"
+    raise error_class(name)(msg, status, name, rec, info)
+
+
+def prop_table(model: int) -> list[tuple[str, str, str]]:
+    """(name, unit, description) of every PROPS entry of a model, from the kernel's table."""
+    return list(_prop_table(int(model)))
+
+
+@cache
+def _prop_table(model: int) -> tuple[tuple[str, str, str], ...]:
+    rows = []
+    for i in range(1, nprops(model) + 1):
+        name, unit, desc = _kernel.hm_prop_info(model, i)
+        rows.append((_str(name), _str(unit), _str(desc)))
+    return tuple(rows)
+
+
+def state_name_coh(i: int, ndir: int, ncoh: int) -> str:
+    """Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal)."""
+    return _str(_kernel.hm_state_name_coh(i, ndir, ncoh))
+
+
+def state_name(i: int, ndir: int, model: int = 1) -> str:
+    """Name of STATEV(i) (1-based) of a model for ndir directions."""
+    return _str(_kernel.hm_state_name_model(model, i, ndir))
+
+
+def sphere_rules() -> dict[int, int]:
+    """Half-sphere direction rules of the kernel: {ndir: polynomial degree}."""
+    nr = int(_kernel.hm_sphere_count())
+    ndirs, degrees = _kernel.hm_sphere_list(nr)
+    return {int(n): int(d) for n, d in zip(ndirs, degrees)}
+
+
+def sphere_points(ndir: int):
+    """(n, t1, t2, w) of the kernel's half-sphere rule with ndir directions: unit directions,
+    tangent bases (each 3 x ndir) and weights summing to 1."""
+    if int(ndir) not in sphere_rules():
+        raise ValueError(f"no half-sphere rule with {ndir} directions; "
+                         f"available: {sorted(sphere_rules())}")
+    n, t1, t2, w = _kernel.hm_sphere_points(int(ndir))
+    return np.array(n), np.array(t1), np.array(t2), np.array(w)
+
+
+def nstatv_for(props) -> int:
+    """Validate PROPS in the kernel and return the state variables they need."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    nstatv, status, info = _kernel.hm_nstatv(props)
+    check(status, info, props, "invalid material constants")
+    return int(nstatv)
+
+
+def alpha0_range(phi_g: float) -> tuple[float, float]:
+    """Admissible ALPHA0 range (deg) under isotropic stress for a friction angle (deg)."""
+    amin, amax = _kernel.hm_alpha0_range(float(phi_g))
+    return float(amin), float(amax)
+
+
+def extension_dir() -> Path:
+    """Directory of the compiled extension ``hmicro._kernel`` (in an editable install the
+    build directory, where the shared library lies too)."""
+    return Path(_kernel.__file__).resolve().parent
+
+
+def trial(stress, statev, dstrain, props, ndi: int, nshr: int):
+    """One UMAT call on copies of the state (``hm_trial``): (stress, statev, ddsdde, nsub,
+    status, info), new arrays; the arguments are left unchanged."""
+    return _kernel.hm_trial(stress, statev, dstrain, props, ndi, nshr)
+
+
+def update(stress, statev, dstrain, props, ndi: int, nshr: int):
+    """One UMAT call in place (``hm_update``): ``stress`` and ``statev`` are updated (left as
+    they came in when refused); returns (ddsdde, nsub, status, info)."""
+    return _kernel.hm_update(stress, statev, dstrain, props, ndi, nshr)
+
+
+def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
+               sig0, sig_end, codes, nc: int, cmat, g, fa: float, fb: float, n: int,
+               tol: float, max_iter: int, nhead: int):
+    """``m`` increments of a mixed-control step in the kernel's point driver
+    (``hm_mixed_step``, fortran/driver/hm_pointdriver.f90). ``stress``, ``statev``, ``strain`` and
+    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment.
+    Returns (rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, status, info), with
+    ``rec_head`` the first ``nhead`` STATEV entries after each increment."""
+    return _kernel.hm_mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0,
+                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, n, tol,
+                                 max_iter, nhead)
+
+
+#: keys of :func:`hmodel_fabric`, in the kernel's order (``hm_fabric``)
+HMODEL_FABRIC_KEYS = ("theta", "alpha", "n1", "t1", "n2", "d1", "d2", "regime", "e")
+
+
+def hmodel_fabric(props, statev, ndir: int) -> dict[str, np.ndarray]:
+    """Per-direction state of the H-model (``hm_fabric``): theta, alpha (rad), forces n1,
+    t1, n2 (compression positive), d1, d2, regime (0 stick, +1/-1 sliding, 2 open), e."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    *arrays, status = _kernel.hm_fabric(props, statev, int(ndir))
+    if status != 0:
+        check(status, np.zeros(4), props, "fabric")
+    return {k: np.array(v) for k, v in zip(HMODEL_FABRIC_KEYS, arrays)}
+
+
+def microdir_fabric(props, statev, ndir: int) -> dict[str, np.ndarray]:
+    """Per-direction state of the microdirectional model (``hm_md_fabric``): directions n
+    (ndir x 3), weights w, scaled forces g (ndir x 3), gn, omega, regime, in_cone."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    n, w, g, gn, om, reg, cone, status = _kernel.hm_md_fabric(props, statev, int(ndir))
+    if status != 0:
+        check(status, np.zeros(4), props, "fabric")
+    return {"n": np.array(n).T, "w": np.array(w), "g": np.array(g).T, "gn": np.array(gn),
+            "omega": np.array(om), "regime": np.array(reg), "in_cone": np.array(cone)}
+
+
+def nprops(model: int) -> int:
+    """Number of PROPS entries of a model (``hm_nprops``)."""
+    return int(_kernel.hm_nprops(int(model)))
+
+
+def state_info(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str]:
+    """(unit, meaning) of STATEV(i) (1-based) from the kernel, or ('', '') while the kernel
+    does not export them (an f2py entry ``hm_state_info(model, i, ndir, ncoh)`` returning
+    (name, unit, desc) like ``hm_prop_info`` is planned)."""
+    info = getattr(_kernel, "hm_state_info", None)
+    if info is None:
+        return "", ""
+    _name, unit, desc = info(int(model), int(i), int(ndir), int(ncoh))
+    return _str(unit), _str(desc)
