@@ -6,7 +6,7 @@
 !> weights normalised to sum to 1, so that sum_k w_k f(n_k) is the mean of an even function f
 !> over the sphere. A rule of degree d integrates every polynomial of degree <= d exactly on the
 !> full sphere, hence every even polynomial of degree <= d - 1 on the half sphere (checked by the
-!> generator and by tests/test_microdir.py). The Lebedev rules of degree 13, 25 and 27 have a
+!> generator and by tests/models/test_microdir.py). The Lebedev rules of degree 13, 25 and 27 have a
 !> negative weight (a negative contact density) and are left out.
 !>
 !> | NDIR (half sphere) | full Lebedev rule | degree |

@@ -2,29 +2,12 @@
 Markdown or plain text: ``hmicro layout --markdown [--ndir N]``."""
 from __future__ import annotations
 
-from ..kernel.layouts import Entry
 from ..materials import HModel
 
 __all__ = ["props_table", "statev_table", "deck_snippet", "layout_markdown"]
 
-# Meaning of the STATEV entries by name stem, until the kernel exports them (the Layout's
-# ``meaning``, empty today, is filled from an f2py entry hm_state_info once it exists; then
-# this table goes). The names and offsets themselves are the kernel's (hmicro.kernel.Layout),
-# so a change of layout shows up in the tables.
-_MEANING = {
-    "INIT": "0 before the first call, 1 once initialised",
-    "MODEL": "model id the state was made for",
-    "NDIR": "direction count the state was made for",
-    "VOID_RATIO": "global void ratio of the hexagon assembly",
-    "FRAC_SLIDE": "fraction of hexagons whose contact 1 slides",
-    "FRAC_OPEN": "fraction of hexagons carrying no force (open)",
-    "NSUB": "sub-increments used by the last call",
-    "COSA": "cos(alpha) of hexagon k",
-    "SINA": "sin(alpha) of hexagon k",
-    "T1": "tangential force T1 of contact 1 of hexagon k (Eq. 19)",
-    "L1": "hexagon length l1 along n (Eq. 15)",
-    "L2": "hexagon width l2 along t (Eq. 16)",
-}
+# The names, offsets, units and meanings are the kernel's (hmicro.kernel.Layout, from the
+# model's STATEV table in fortran/models/NAME/*_state.f90), so a change of layout shows up here.
 
 
 def props_table(material: HModel | None = None) -> list[tuple[int, str, str, str, float]]:
@@ -43,7 +26,7 @@ def statev_table(ndir: int = 90) -> list[tuple[str, str, str]]:
         name = entries[i].name
         stem = name.split("_")[0] if name[-3:].isdigit() else name
         if stem == name:
-            rows.append((str(i + 1), name, _meaning(entries[i], stem)))
+            rows.append((str(i + 1), name, entries[i].meaning))
             i += 1
         else:
             j = i
@@ -51,13 +34,9 @@ def statev_table(ndir: int = 90) -> list[tuple[str, str, str]]:
                     and entries[j + 1].name[-3:].isdigit():
                 j += 1
             rows.append((f"{i + 1}..{j + 1}", f"{name}..{entries[j].name}",
-                         _meaning(entries[i], stem)))
+                         entries[i].meaning))
             i = j + 1
     return rows
-
-
-def _meaning(entry: Entry, stem: str) -> str:
-    return entry.meaning or _MEANING.get(stem, "")
 
 
 def deck_snippet(material: HModel | None = None, name: str = "HMICRO") -> str:

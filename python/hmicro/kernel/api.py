@@ -170,11 +170,7 @@ def nprops(model: int) -> int:
 
 
 def state_info(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str]:
-    """(unit, meaning) of STATEV(i) (1-based) from the kernel, or ('', '') while the kernel
-    does not export them (an f2py entry ``hm_state_info(model, i, ndir, ncoh)`` returning
-    (name, unit, desc) like ``hm_prop_info`` is planned)."""
-    info = getattr(_kernel, "hm_state_info", None)
-    if info is None:
-        return "", ""
-    _name, unit, desc = info(int(model), int(i), int(ndir), int(ncoh))
+    """(unit, meaning) of STATEV(i) (1-based) from the kernel's table of the model's state
+    (``hm_state_info``)."""
+    _name, unit, desc = _kernel.hm_state_info(int(model), int(i), int(ndir), int(ncoh))
     return _str(unit), _str(desc)
