@@ -27,7 +27,7 @@ from pathlib import Path
 from . import kernel
 from ._errors import (ConfigurationError, IncrementError, InitialStateError, KernelError,
                       OptionError, SpecError, StateError, UnitWarning)
-from .materials import HModel, Material, MicroDirectional
+from .materials import Elastic, HModel, Material, MicroDirectional
 from .driver import Driver, DriverError, MaterialPoint, Result, Step, run
 from . import lab
 from .analysis import stability
@@ -44,6 +44,7 @@ except PackageNotFoundError:   # not installed (a source tree on sys.path)
 __all__ = [
     "HModel",
     "MicroDirectional",
+    "Elastic",
     "Material",
     "MaterialPoint",
     "Step",

@@ -16,6 +16,7 @@ from .. import _kernel
 from .._errors import error_class
 
 __all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
+           "state_row", "state_info", "layout_of_props", "model_info", "models",
            "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "update",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
@@ -167,6 +168,44 @@ def microdir_fabric(props, statev, ndir: int) -> dict[str, np.ndarray]:
 def nprops(model: int) -> int:
     """Number of PROPS entries of a model (``hm_nprops``)."""
     return int(_kernel.hm_nprops(int(model)))
+
+
+def state_row(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str, str]:
+    """(name, unit, meaning) of STATEV(i) (1-based) from the kernel's table of the model's
+    state (``hm_state_info``); names are '' past the last entry."""
+    name, unit, desc = _kernel.hm_state_info(int(model), int(i), int(ndir), int(ncoh))
+    return _str(name), _str(unit), _str(desc)
+
+
+def layout_of_props(props) -> tuple[int, int, int]:
+    """(nstatv, ndir, ncoh) of the STATEV layout a PROPS vector implies (the kernel validates
+    PROPS first: a bad entry raises :class:`~hmicro.ConfigurationError`)."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    nstatv, ndir, ncoh, status, info = _kernel.hm_layout(props)
+    check(status, info, props, "invalid material constants")
+    return int(nstatv), int(ndir), int(ncoh)
+
+
+@cache
+def model_info(model: int) -> dict:
+    """The registry's entry for a model id: ``title``, ``nprops_min``, ``nprops_max``,
+    ``nheader`` (named STATEV entries before the per-direction blocks) and ``dims``
+    (2: plane strain, 3: 3D); KeyError for an id not in use."""
+    title, nmin, nmax, nheader, dims, found = _kernel.hm_model_info(int(model))
+    if not found:
+        raise KeyError(f"no model with id {model}; models: {models()}")
+    return {"title": _str(title), "nprops_min": int(nmin), "nprops_max": int(nmax),
+            "nheader": int(nheader), "dims": int(dims)}
+
+
+def models() -> dict[int, str]:
+    """{model id: title} of every model in the kernel's registry."""
+    out = {}
+    for i in range(int(_kernel.hm_model_id_max()) + 1):
+        title, _a, _b, _c, _d, found = _kernel.hm_model_info(i)
+        if found:
+            out[i] = _str(title)
+    return out
 
 
 def state_info(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str]:

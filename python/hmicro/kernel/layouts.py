@@ -37,9 +37,9 @@ class Entry:
     offset : int
         0-based position in the array as numpy indexes it (Fortran index - 1).
     unit : str
-        Unit ('' where the kernel does not give one yet: STATEV).
+        Unit, from the kernel's table.
     meaning : str
-        Description ('' where the kernel does not give one yet: STATEV).
+        Description, from the kernel's table.
     """
 
     name: str
@@ -102,13 +102,9 @@ class Layout:
 
     @property
     def header(self) -> tuple[Entry, ...]:
-        """The STATEV entries before the first per-direction block (INIT, MODEL, NDIR, ...)."""
-        out = []
-        for e in self.statev:
-            if _DIRECTION.match(e.name):
-                break
-            out.append(e)
-        return tuple(out)
+        """The named STATEV entries before the per-direction blocks (INIT, MODEL, NDIR, ...;
+        their number is the kernel's, ``hm_model_info``)."""
+        return self.statev[:api.model_info(self.model)["nheader"]]
 
     def index(self, name: str) -> int:
         """0-based offset of the STATEV entry ``name`` (numpy indexing; Fortran index - 1)."""
@@ -152,18 +148,11 @@ def _statev_rows(model: int, ndir: int, ncoh: int) -> list[tuple[str, str, str]]
     rows = []
     i = 1
     while True:
-        name = _state_name(model, i, ndir, ncoh)
-        if not name:
+        row = api.state_row(model, i, ndir, ncoh)
+        if not row[0]:
             return rows
-        unit, meaning = api.state_info(model, i, ndir, ncoh)
-        rows.append((name, unit, meaning))
+        rows.append(row)
         i += 1
-
-
-def _state_name(model: int, i: int, ndir: int, ncoh: int) -> str:
-    if ncoh > 1:
-        return api.state_name_coh(i, ndir, ncoh)
-    return api.state_name(i, ndir, model)
 
 
 @lru_cache(maxsize=64)
@@ -172,15 +161,27 @@ def layout(model: int, ndir: int, ncoh: int = 1) -> Layout:
     return Layout(model, ndir, ncoh)
 
 
+def layout_of(props) -> Layout:
+    """The :class:`Layout` that a PROPS vector implies (the kernel's ``hm_layout``: the
+    model, its directions and cohorts)."""
+    nstatv, ndir, ncoh = api.layout_of_props(props)
+    lay = layout(int(props[0]), ndir, ncoh)
+    if lay.nstatv != nstatv:
+        raise ValueError(f"the kernel names {lay.nstatv} STATEV entries of model {props[0]:g} "
+                         f"but needs {nstatv}")
+    return lay
+
+
 @lru_cache(maxsize=64)
 def layout_for(model: int, ndir: int, nstatv: int) -> Layout:
-    """The :class:`Layout` whose STATEV has exactly ``nstatv`` entries (the kernel's
-    ``hm_nstatv`` for a PROPS vector): the cohort count is the one for which the kernel's
-    names end at ``nstatv``."""
-    for ncoh in range(1, (_MAX_COHORTS if model == 1 else 1) + 1):
-        if (_state_name(model, nstatv, ndir, ncoh)
-                and not _state_name(model, nstatv + 1, ndir, ncoh)):
-            return layout(model, ndir, ncoh)
+    """The :class:`Layout` of a model and direction count whose STATEV has exactly
+    ``nstatv`` entries (the cohort count is the one that gives that length)."""
+    for ncoh in range(1, _MAX_COHORTS + 1):
+        lay = layout(model, ndir, ncoh)
+        if lay.nstatv == nstatv:
+            return lay
+        if ncoh == 1 and lay.nstatv > nstatv:
+            break
     raise ValueError(f"no STATEV layout of model {model} with NDIR = {ndir} has "
                      f"{nstatv} entries")
 

@@ -9,11 +9,12 @@ import numpy as np
 
 from .. import _units
 from ..kernel import api as K
-from ..kernel.layouts import Layout, layout_for
+from ..kernel.layouts import Layout, layout_of
 
-__all__ = ["Material", "MaterialBase", "MODEL_HMICRO", "MODEL_MICRODIR"]
+__all__ = ["Material", "MaterialBase", "MODEL_ELASTIC", "MODEL_HMICRO", "MODEL_MICRODIR"]
 
-#: Model ids (PROPS(1)) of the kernel
+#: Model ids (PROPS(1)) of the kernel's registry (fortran/material/hm_material.f90)
+MODEL_ELASTIC = 0
 MODEL_HMICRO = 1
 MODEL_MICRODIR = 2
 
@@ -73,11 +74,17 @@ class MaterialBase:
     def __post_init__(self) -> None:
         # unit slips warn (hmicro.UnitWarning, docs/driver.md) before the kernel checks PROPS:
         # a radian PHI_G would otherwise be blamed on ALPHA0
-        _units.check_angles(self, stacklevel=4)
-        _units.check_constants(self, stacklevel=4)
-        if isinstance(self.p0, (int, float)) and self.p0 > 0:
-            _units.check_pressure(self, self.p0, stacklevel=4)
+        self._check_units(stacklevel=5)
         object.__setattr__(self, "_nstatv", K.nstatv_for(self.props))
+
+    def _check_units(self, stacklevel: int) -> None:
+        """Unit-slip warnings of the granular models: angles in radians, kn and kt in
+        different units, the pressure against the contact stiffness (a model without contact
+        constants overrides this)."""
+        _units.check_angles(self, stacklevel=stacklevel)
+        _units.check_constants(self, stacklevel=stacklevel)
+        if isinstance(self.p0, (int, float)) and self.p0 > 0:
+            _units.check_pressure(self, self.p0, stacklevel=stacklevel)
 
     @property
     def nstatv(self) -> int:
@@ -88,7 +95,7 @@ class MaterialBase:
     def layout(self) -> Layout:
         """PROPS and STATEV of this material by name (:class:`~hmicro.kernel.Layout`,
         0-based offsets), from the kernel."""
-        return layout_for(self.model, self.ndir, self.nstatv)
+        return layout_of(self.props)
 
     #: PROPS names whose constructor keyword is not the lower-case name
     _KEYWORDS: dict[str, str] = {}
@@ -114,7 +121,8 @@ class MaterialBase:
         for (name, _unit, _desc), v in zip(cls.prop_table(), props):
             if name != "MODEL":
                 kw[cls._KEYWORDS.get(name, name.lower())] = float(v)
-        kw["ndir"] = int(kw["ndir"])
+        if "ndir" in kw:
+            kw["ndir"] = int(kw["ndir"])
         return cls(**kw)
 
     @classmethod
