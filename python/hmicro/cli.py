@@ -122,8 +122,12 @@ def cmd_paper(args) -> int:
     out = _out_dir(args.out)
     if args.beyond:
         from .paper import beyond
+        from .paper_beyond import renewal_figures
         print(beyond(out))
-        print(f"wrote beyond_drained.png, beyond_undrained.png and beyond_results.md in {out}")
+        files = renewal_figures(out)
+        print(files[-1].read_text())
+        print(f"wrote beyond_drained.png, beyond_undrained.png, beyond_results.md, "
+              f"{', '.join(f.name for f in files)} in {out}")
         return 0
     reproduce(out, quick=args.quick)
     print((out / "paper_results.md").read_text())
