@@ -438,7 +438,7 @@ contains
     real(wp) :: cn(par%ndir*par%ncoh), sn(par%ndir*par%ncoh), tn(par%ndir*par%ncoh)
     real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
     logical :: opn(par%ndir*par%ncoh)
-    real(wp) :: enk(par%ndir), wb(par%ndir)
+    real(wp) :: enk(par%ndir), wb(par%ndir), ek(par%ndir), gk(par%ndir)
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
     real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
@@ -449,7 +449,7 @@ contains
     real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
-    real(wp) :: asum, zs(9), zt(13), rv, chk
+    real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4), y
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
     logical :: ok
 
@@ -475,8 +475,14 @@ contains
     wsum = 0.0_wp
     fs = 0.0_wp
     fo = 0.0_wp
+    ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
+    ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
+      ek(k) = 1.0_wp
+      gk(k) = 0.0_wp
+      if (enk(k) /= 0.0_wp) ek(k) = exp(par%lambda_h*enk(k))
+      if (enk(k) < 0.0_wp) gk(k) = par%lambda_h
     end do
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
@@ -522,12 +528,8 @@ contains
           do i = 1, nk
             k = idx(k0 + i - 1)
             h = (coh - 1)*n + k
-            f = 1.0_wp
-            g = 0.0_wp
-            if (enk(k) < 0.0_wp) then
-              f = exp(par%lambda_h*enk(k))
-              g = par%lambda_h
-            end if
+            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+            g = gk(k)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(h) = bc(i)*fix
             sn(h) = bsn(i)*fix
@@ -591,12 +593,8 @@ contains
               ave(i) = 0.0_wp; avt(i) = 0.0_wp
               cycle
             end if
-            f = 1.0_wp
-            g = 0.0_wp
-            if (enk(k) < 0.0_wp) then
-              f = exp(par%lambda_h*enk(k))
-              g = par%lambda_h
-            end if
+            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+            g = gk(k)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(h) = bc(i)*fix
             sn(h) = bsn(i)*fix
@@ -628,12 +626,8 @@ contains
           et = tr - en
           wold = statev(iw + h)
           ! survival factor of the cohort and d log(factor)/d en
-          f = 1.0_wp
-          g = 0.0_wp
-          if (en < 0.0_wp) then
-            f = exp(par%lambda_h*en)
-            g = par%lambda_h
-          end if
+          f = merge(ek(k), 1.0_wp, en < 0.0_wp)
+          g = gk(k)
           e1 = expm_small(-en*rm)
           e2 = expm_small(-et*rm)
           c = statev(ic + h)
@@ -702,33 +696,33 @@ contains
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
-    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb
-    do k0 = 1, n, CHUNK
-      nk = min(CHUNK, n - k0 + 1)
-      do k = k0, k0 + nk - 1
-        i = k - k0 + 1
-        en = enk(k)
-        wb(k) = 0.0_wp
-        bw(i) = 0.0_wp
-        bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-        a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-        ave(i) = 0.0_wp; avt(i) = 0.0_wp
-        if (.not. en > 0.0_wp) cycle
-        call birth_hexagon(par, cb, sb, l1b, l2b)
-        vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb. Only the
+    ! contractive directions are gathered (love_chunk of the others would add zeros)
+    call birth_hexagon(par, cb, sb, l1b, l2b)
+    vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+    bs1 = 0.0_wp; bs2 = 0.0_wp
+    a1e = 0.0_wp; a1t = 0.0_wp; a2e = 0.0_wp; a2t = 0.0_wp; avt = 0.0_wp
+    i = 0
+    do k = 1, n
+      wb(k) = 0.0_wp
+      if (enk(k) > 0.0_wp) then
         om = 0.0_wp
         do coh = 1, nc
           om = om + statev(iw + (coh - 1)*n + k)
         end do
-        wb(k) = om*(exp(par%lambda_h*en) - 1.0_wp)
+        wb(k) = om*(ek(k) - 1.0_wp)
+        i = i + 1
         bw(i) = w(k)
         bv(i) = wb(k)*vb
-        ave(i) = om*par%lambda_h*exp(par%lambda_h*en)*vb
+        ave(i) = om*par%lambda_h*ek(k)*vb
+        gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
         wsum = wsum + w(k)*wb(k)
-      end do
-      call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
-                      pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
-                      a2e, a2t, ave, avt)
+      end if
+      if (i == CHUNK .or. (k == n .and. i > 0)) then
+        call love_chunk(zs, zt, i, bw(1:i), gp1(1:i), gp2(1:i), gp3(1:i), bs1, bs2, bv, &
+                        a1e, a1t, a2e, a2t, ave, avt)
+        i = 0
+      end if
     end do
 
     acc%sdev = zs(1:3)
@@ -769,8 +763,16 @@ contains
                                            l1n, l2n, wn)
     end do
 
-    chk = asum + wsum + sum(sig) + sum(ddsdde) + sum(cn) + sum(sn) + sum(tn) + sum(l1n) &
-          + sum(l2n) + sum(wn)
+    ! (four independent partial sums, so that the loop vectorises, as in hmodel_update)
+    chk4 = 0.0_wp
+    do h = 1, nh - 3, 4
+      chk4 = chk4 + ((cn(h:h + 3) + sn(h:h + 3)) + (tn(h:h + 3) + l1n(h:h + 3)) &
+                     + (l2n(h:h + 3) + wn(h:h + 3)))
+    end do
+    do h = 4*(nh/4) + 1, nh
+      chk4(1) = chk4(1) + ((cn(h) + sn(h)) + (tn(h) + l1n(h)) + (l2n(h) + wn(h)))
+    end do
+    chk = asum + wsum + sum(sig) + sum(ddsdde) + ((chk4(1) + chk4(2)) + (chk4(3) + chk4(4)))
     if (.not. finite(chk)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
