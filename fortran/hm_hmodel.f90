@@ -475,13 +475,21 @@ contains
     wsum = 0.0_wp
     fs = 0.0_wp
     fo = 0.0_wp
+    ! the new state starts as the old one (empty cohorts keep theirs, open until they fill)
+    cn = statev(ic + 1:ic + nh)
+    sn = statev(is + 1:is + nh)
+    tn = statev(it + 1:it + nh)
+    l1n = statev(il1 + 1:il1 + nh)
+    l2n = statev(il2 + 1:il2 + nh)
+    wn = statev(iw + 1:iw + nh)
+    opn = .true.
     ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
     ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
       ek(k) = 1.0_wp
       gk(k) = 0.0_wp
-      if (enk(k) /= 0.0_wp) ek(k) = exp(par%lambda_h*enk(k))
+      if (enk(k) /= 0.0_wp) ek(k) = expm_small(par%lambda_h*enk(k))
       if (enk(k) < 0.0_wp) gk(k) = par%lambda_h
     end do
     ! the birth angle is one per call (it depends on the state at the start of the increment)
@@ -499,11 +507,6 @@ contains
           if (statev(iw + h) > 0.0_wp) then
             na = na + 1
             idx(na) = k
-          else
-            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
-            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-            wn(h) = 0.0_wp
-            opn(h) = .true.
           end if
         end do
         do k0 = 1, na, CHUNK
@@ -583,10 +586,9 @@ contains
             h = (coh - 1)*n + k
             wold = statev(iw + h)
             if (wold == 0.0_wp) then
-              cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
+              ! the batch solve wrote tn, l1n, l2n of the empty hexagon: restore them
+              tn(h) = statev(it + h)
               l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-              wn(h) = 0.0_wp
-              opn(h) = .true.
               bw(i) = 0.0_wp
               bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
               a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
@@ -636,14 +638,7 @@ contains
           l1 = statev(il1 + h)
           l2 = statev(il2 + h)
           if (wold == 0.0_wp) then
-            ! an empty cohort: its (sound) state is kept, it adds nothing
-            cn(h) = c
-            sn(h) = s
-            tn(h) = t
-            l1n(h) = l1
-            l2n(h) = l2
-            wn(h) = 0.0_wp
-            opn(h) = .true.
+            ! an empty cohort: its (sound) state is kept (copied above), it adds nothing
             bw(i) = 0.0_wp
             bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
             a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
@@ -914,23 +909,52 @@ contains
   end subroutine merge_birth
 
   !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
-  !> (wb = 0) becomes a.
+  !> (wb = 0) becomes a. The mean angle is alpha_b + f (alpha_a - alpha_b), f = wa/(wa + wb),
+  !> with the difference from its sine and cosine and (cos, sin) of the mean by rotating b's:
+  !> for the small differences and weight fractions of a birth (f of order LAMBDA_H deps_nn)
+  !> by series, else by the intrinsics [choice: the births merge in every contractive
+  !> direction at every increment; atan2 twice and sincos there cost more than the hexagon
+  !> solves of the renewed cohorts]. Series: atan to t^17 for |t| < 0.1 (relative error
+  !> below 1e-18), cos and sin as in hex_solve_batch for |delta| < 0.05 (error below 1e-20).
   pure subroutine merge_hex(wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b)
     real(wp), intent(in) :: wa, ca, sa, ta, l1a, l2a   !! hexagon a: weight, cos, sin, T1, l1, l2
     real(wp), intent(inout) :: wb, cb, sb, tb, l1b, l2b  !! hexagon b, the result
-    real(wp) :: wt, a, d1, d2
+    real(wp) :: wt, f, d1, d2, sd, cd, x, x2, dl, q, sr, c
     if (.not. wa > 0.0_wp) return
     if (wb == 0.0_wp) then
       wb = wa; cb = ca; sb = sa; tb = ta; l1b = l1a; l2b = l2a
       return
     end if
     wt = wa + wb
-    a = (wa*atan2(sa, ca) + wb*atan2(sb, cb))/wt
+    f = wa/wt
     d1 = (wa*0.5_wp*l2a/sa + wb*0.5_wp*l2b/sb)/wt
     d2 = (wa*(l1a - l2a*ca/sa) + wb*(l1b - l2b*cb/sb))/wt
     tb = (wa*ta + wb*tb)/wt
-    cb = cos(a)
-    sb = sin(a)
+    ! alpha_a - alpha_b from its sine and cosine
+    sd = sa*cb - ca*sb
+    cd = ca*cb + sa*sb
+    if (cd > 0.0_wp .and. abs(sd) < 0.1_wp*cd) then
+      x = sd/cd
+      x2 = x*x
+      dl = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
+           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp &
+           - x2*(1.0_wp/15.0_wp - x2*(1.0_wp/17.0_wp)))))))))
+    else
+      dl = atan2(sd, cd)
+    end if
+    dl = f*dl
+    if (abs(dl) < 5.0e-2_wp) then
+      x2 = dl*dl
+      q = 1.0_wp - x2*(0.5_wp - x2*(1.0_wp/24.0_wp - x2*(1.0_wp/720.0_wp - x2*(1.0_wp/40320.0_wp))))
+      sr = dl*(1.0_wp - x2*(1.0_wp/6.0_wp - x2*(1.0_wp/120.0_wp - x2*(1.0_wp/5040.0_wp &
+           - x2*(1.0_wp/362880.0_wp)))))
+    else
+      q = cos(dl)
+      sr = sin(dl)
+    end if
+    c = cb
+    cb = c*q - sb*sr
+    sb = sb*q + c*sr
     l2b = 2.0_wp*d1*sb
     l1b = d2 + 2.0_wp*d1*cb
     wb = wt
