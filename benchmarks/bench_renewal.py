@@ -24,14 +24,18 @@ def main():
         mats = {"paper": hmicro.HModel.paper_table2(ndir=90),
                 "renewal": hmicro.HModel.paper_table2(ndir=90, lambda_h=10.0, alpha_birth=51.0)}
         states = {k: sliding_state(m, axial=axial, steps=int(axial*1000)) for k, m in mats.items()}
-        best = {k: float("inf") for k in mats}
+        times = {k: [] for k in mats}
         for _ in range(args.reps):
             for k, m in mats.items():
                 p, d = states[k]
-                best[k] = min(best[k], kernel_time(p, d, m.props, args.calls))
+                times[k].append(kernel_time(p, d, m.props, args.calls))
+        best = {k: min(v) for k, v in times.items()}
+        ratios = sorted(a/b for a, b in zip(times["renewal"], times["paper"]))
         print(f"axial {100*axial:.0f} %: paper {1e6*best['paper']:.2f} us/call, renewal "
-              f"{1e6*best['renewal']:.2f} us/call, ratio {best['renewal']/best['paper']:.2f}")
-
+              f"{1e6*best['renewal']:.2f} us/call, ratio of the minima "
+              f"{best['renewal']/best['paper']:.2f} (ratio per repetition: "
+              f"{ratios[0]:.2f} to {ratios[-1]:.2f}, median {ratios[len(ratios)//2]:.2f}; "
+              f"{args.reps} repetitions of {args.calls} calls)")
 
 if __name__ == "__main__":
     main()
