@@ -445,6 +445,7 @@ contains
     integer :: breg(CHUNK), idx(par%ndir), na
     real(wp) :: gl1(CHUNK), gl2(CHUNK), gc(CHUNK), gs(CHUNK), gt(CHUNK), gl1n(CHUNK), gl2n(CHUNK)
     real(wp) :: gtn(CHUNK), gp1(CHUNK), gp2(CHUNK), gp3(CHUNK)
+    real(wp) :: gw(CHUNK), gwt(CHUNK), gf(CHUNK), gg(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
@@ -519,6 +520,8 @@ contains
             gl1(i) = statev(il1 + h); gl2(i) = statev(il2 + h)
             gc(i) = statev(ic + h); gs(i) = statev(is + h); gt(i) = statev(it + h)
             gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
+            gw(i) = w(k); gwt(i) = statev(iw + h)
+            gf(i) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp); gg(i) = gk(k)
           end do
           call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
                                breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
@@ -528,32 +531,36 @@ contains
             info(2) = 180.0_wp*real(idx(k0) - 1, wp)/real(n, wp)
             return
           end if
+          ! packed arithmetic first (no indirection: it vectorises), then the scatter into
+          ! the new state and the weight sums in hexagon order
           do i = 1, nk
-            k = idx(k0 + i - 1)
-            h = (coh - 1)*n + k
-            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
-            g = gk(k)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
-            cn(h) = bc(i)*fix
-            sn(h) = bsn(i)*fix
+            bc(i) = bc(i)*fix
+            bsn(i) = bsn(i)*fix
+            gwt(i) = gwt(i)*gf(i)
+            bw(i) = gw(i)*gwt(i)
+            a1e(i) = -bds1(1, i)*gl1n(i) + gg(i)*bs1(i)
+            a1t(i) = -bds1(2, i)*gl2n(i)
+            a2e(i) = -bds2(1, i)*gl1n(i) + gg(i)*bs2(i)
+            a2t(i) = -bds2(2, i)*gl2n(i)
+            ave(i) = -bdv(1, i)*gl1n(i) + gg(i)*bv(i)
+            avt(i) = -bdv(2, i)*gl2n(i)
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + idx(k0 + i - 1)
+            cn(h) = bc(i)
+            sn(h) = bsn(i)
             tn(h) = gtn(i)
             l1n(h) = gl1n(i)
             l2n(h) = gl2n(i)
-            wn(h) = statev(iw + h)*f
+            wn(h) = gwt(i)
             opn(h) = breg(i) == REGIME_OPEN
-            bw(i) = w(k)*wn(h)
             wsum = wsum + bw(i)
             if (breg(i) == REGIME_OPEN) then
               fo = fo + bw(i)
             else if (breg(i) /= REGIME_STICK) then
               fs = fs + bw(i)
             end if
-            a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
-            a1t(i) = -bds1(2, i)*l2n(h)
-            a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
-            a2t(i) = -bds2(2, i)*l2n(h)
-            ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
-            avt(i) = -bdv(2, i)*l2n(h)
           end do
           call love_chunk(zs, zt, nk, bw(1:nk), gp1(1:nk), gp2(1:nk), gp3(1:nk), bs1, bs2, bv, &
                           a1e, a1t, a2e, a2t, ave, avt)
@@ -581,40 +588,47 @@ contains
             info(2) = 180.0_wp*real(k0 - 1, wp)/real(n, wp)
             return
           end if
+          ! all hexagons of the batch alike (it vectorises), then the weight sums in hexagon
+          ! order, then the empty ones (weight 0) put back: they keep their state, add nothing
           do i = 1, nk
             k = k0 + i - 1
             h = (coh - 1)*n + k
-            wold = statev(iw + h)
-            if (wold == 0.0_wp) then
-              ! the batch solve wrote tn, l1n, l2n of the empty hexagon: restore them
-              tn(h) = statev(it + h)
-              l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-              bw(i) = 0.0_wp
-              bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-              a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-              ave(i) = 0.0_wp; avt(i) = 0.0_wp
-              cycle
-            end if
             f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
             g = gk(k)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(h) = bc(i)*fix
             sn(h) = bsn(i)*fix
-            wn(h) = wold*f
-            opn(h) = breg(i) == REGIME_OPEN
+            wn(h) = statev(iw + h)*f
             bw(i) = w(k)*wn(h)
-            wsum = wsum + bw(i)
-            if (breg(i) == REGIME_OPEN) then
-              fo = fo + bw(i)
-            else if (breg(i) /= REGIME_STICK) then
-              fs = fs + bw(i)
-            end if
             a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
             a1t(i) = -bds1(2, i)*l2n(h)
             a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
             a2t(i) = -bds2(2, i)*l2n(h)
             ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
             avt(i) = -bdv(2, i)*l2n(h)
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + k0 + i - 1
+            opn(h) = breg(i) == REGIME_OPEN
+            wsum = wsum + bw(i)
+            if (breg(i) == REGIME_OPEN) then
+              fo = fo + bw(i)
+            else if (breg(i) /= REGIME_STICK) then
+              fs = fs + bw(i)
+            end if
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + k0 + i - 1
+            if (statev(iw + h) /= 0.0_wp) cycle
+            ! the batch solve wrote the state of the empty hexagon: restore it
+            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
+            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
+            wn(h) = statev(iw + h)
+            opn(h) = .true.
+            bw(i) = 0.0_wp
+            bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
+            a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
+            ave(i) = 0.0_wp; avt(i) = 0.0_wp
           end do
           call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
                           pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
