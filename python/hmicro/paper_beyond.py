@@ -28,7 +28,7 @@ __all__ = ["RENEWAL_RULE", "RenewalRuns", "compute_renewal", "renewal_markdown",
 RENEWAL_RULE = (10.0, 51.0)
 #: confining pressures of Fig. 14 (Pa)
 FIG14_P0 = (100e3, 200e3, 300e3, 400e3)
-#: the two models compared: label -> (lambda_h, alpha_birth)
+#: the two models compared (keys of RenewalRuns.runs and .numbers)
 MODELS = ("paper model", "with renewal")
 
 
@@ -68,8 +68,16 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
     strain : float
         Axial strain of the drained compression, extension and Fig. 14 runs (the paper's
         figures stop at 10 %; the residual state needs more).
+    p0 : float
+        Confining pressure of Figs 9-12 and 15 (Pa).
     quick : bool
         36 directions, 250 increments per 10 %, coarse critical R (tests).
+
+    Returns
+    -------
+    RenewalRuns
+        The runs (``runs[model][name]``, names ``compression``, ``extension``, ``p100`` ...
+        ``p400``, ``R-1`` ... ``R-2.5``) and their numbers.
     """
     if quick:
         ndir, per10 = 36, 250
@@ -137,7 +145,19 @@ def _pair(rr: RenewalRuns, fmt) -> tuple[str, str]:
 
 
 def renewal_markdown(rr: RenewalRuns) -> str:
-    """The paper's statements for Figs 9-15 beside the numbers of both models (markdown)."""
+    """The paper's statements for Figs 9-15 beside the numbers of both models.
+
+    Parameters
+    ----------
+    rr : RenewalRuns
+        Runs from :func:`compute_renewal`.
+
+    Returns
+    -------
+    str
+        A markdown table: figure, quantity, the paper's statement, the paper model, with
+        renewal.
+    """
     s = rr.settings
     st = s["strain"]
     pc = f"{100*st:.0f} %"
@@ -210,11 +230,27 @@ def _same_ylim(axes):
         a.set_ylim(lo, hi)
 
 
-def renewal_figures(out, rr: RenewalRuns | None = None, dpi: int = 90) -> list[Path]:
-    """Write ``beyond_fig09_10.png``, ``beyond_fig12.png``, ``beyond_fig14.png``,
-    ``beyond_fig15.png`` (left: the paper model, right: with renewal, same axes) and
-    ``beyond_figs_results.md`` into ``out``; computes the runs (:func:`compute_renewal`)
-    unless given. Returns the files written."""
+def renewal_figures(out: str | Path, rr: RenewalRuns | None = None,
+                    dpi: int = 90) -> list[Path]:
+    """Write the side-by-side figures and the table.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output directory (created if missing). Written: ``beyond_fig09_10.png``,
+        ``beyond_fig12.png``, ``beyond_fig14.png``, ``beyond_fig15.png`` (left: the paper
+        model, right: with renewal, on the same axes) and ``beyond_figs_results.md``
+        (:func:`renewal_markdown`).
+    rr : RenewalRuns, optional
+        The runs; computed by :func:`compute_renewal` with its defaults if not given.
+    dpi : int
+        Resolution of the PNG files.
+
+    Returns
+    -------
+    list of Path
+        The files written, the table last.
+    """
     plt = _plt()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
