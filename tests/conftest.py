@@ -94,3 +94,31 @@ def hexagon_state(point):
     material's STATEV layout (rows: cos, sin, T1, l1, l2)."""
     lay = point.material.layout
     return np.stack([point.statev[lay.block(b)] for b in HEXAGON_BLOCKS])
+
+
+def rot_voigt_strain(e, beta):
+    """Rotate an in-plane Voigt strain (11, 22, 33, 12 engineering) by beta."""
+    c, s = np.cos(beta), np.sin(beta)
+    r = np.array([[c, -s], [s, c]])
+    t = np.array([[e[0], e[3]/2], [e[3]/2, e[1]]])
+    tr = r @ t @ r.T
+    return np.array([tr[0, 0], tr[1, 1], e[2], 2*tr[0, 1]])
+
+
+
+def rot_voigt_stress(sv, beta):
+    c, s = np.cos(beta), np.sin(beta)
+    r = np.array([[c, -s], [s, c]])
+    t = np.array([[sv[0], sv[3]], [sv[3], sv[1]]])
+    tr = r @ t @ r.T
+    return np.array([tr[0, 0], tr[1, 1], sv[2], tr[0, 1]])
+
+
+
+def assert_tangent(point, deps, h=1e-8, rtol=1e-7):
+    _, dd, _ = point.trial(deps)
+    fd = fd_tangent(point, deps, h)
+    cols = [j for j in range(point.ntens) if not (point.ntens == 4 and j == 2)]
+    err = np.max(np.abs(dd[:, cols] - fd[:, cols]))/np.max(np.abs(dd[:, cols]))
+    assert err <= rtol, f"max |DDSDDE - FD| / max |DDSDDE| = {err:.2e}"
+    return dd

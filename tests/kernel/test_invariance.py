@@ -3,23 +3,7 @@ import numpy as np
 import pytest
 
 import hmicro
-
-
-def rot_voigt_strain(e, beta):
-    """Rotate an in-plane Voigt strain (11, 22, 33, 12 engineering) by beta."""
-    c, s = np.cos(beta), np.sin(beta)
-    r = np.array([[c, -s], [s, c]])
-    t = np.array([[e[0], e[3]/2], [e[3]/2, e[1]]])
-    tr = r @ t @ r.T
-    return np.array([tr[0, 0], tr[1, 1], e[2], 2*tr[0, 1]])
-
-
-def rot_voigt_stress(sv, beta):
-    c, s = np.cos(beta), np.sin(beta)
-    r = np.array([[c, -s], [s, c]])
-    t = np.array([[sv[0], sv[3]], [sv[3], sv[1]]])
-    tr = r @ t @ r.T
-    return np.array([tr[0, 0], tr[1, 1], sv[2], tr[0, 1]])
+from conftest import rot_voigt_strain, rot_voigt_stress
 
 
 def run_path(mat, deps, n, beta=0.0):

@@ -3,16 +3,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import fd_tangent, loaded_point
-
-
-def assert_tangent(point, deps, h=1e-8, rtol=1e-7):
-    _, dd, _ = point.trial(deps)
-    fd = fd_tangent(point, deps, h)
-    cols = [j for j in range(point.ntens) if not (point.ntens == 4 and j == 2)]
-    err = np.max(np.abs(dd[:, cols] - fd[:, cols]))/np.max(np.abs(dd[:, cols]))
-    assert err <= rtol, f"max |DDSDDE - FD| / max |DDSDDE| = {err:.2e}"
-    return dd
+from conftest import assert_tangent, loaded_point
 
 
 CASES = {

@@ -430,18 +430,19 @@ contains
     real(wp) :: cn(par%ndir*par%ncoh), sn(par%ndir*par%ncoh), tn(par%ndir*par%ncoh)
     real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
     logical :: opn(par%ndir*par%ncoh)
-    real(wp) :: enk(par%ndir), wb(par%ndir)
+    real(wp) :: enk(par%ndir), wb(par%ndir), ek(par%ndir), gk(par%ndir)
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
     real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
     integer :: breg(CHUNK), idx(par%ndir), na
     real(wp) :: gl1(CHUNK), gl2(CHUNK), gc(CHUNK), gs(CHUNK), gt(CHUNK), gl1n(CHUNK), gl2n(CHUNK)
     real(wp) :: gtn(CHUNK), gp1(CHUNK), gp2(CHUNK), gp3(CHUNK)
+    real(wp) :: gw(CHUNK), gwt(CHUNK), gf(CHUNK), gg(CHUNK)
     real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
     real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
-    real(wp) :: asum, zs(9), zt(13), rv, chk
+    real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4), y
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
     logical :: ok
 
@@ -467,8 +468,22 @@ contains
     wsum = 0.0_wp
     fs = 0.0_wp
     fo = 0.0_wp
+    ! the new state starts as the old one (empty cohorts keep theirs, open until they fill)
+    cn = statev(ic + 1:ic + nh)
+    sn = statev(is + 1:is + nh)
+    tn = statev(it + 1:it + nh)
+    l1n = statev(il1 + 1:il1 + nh)
+    l2n = statev(il2 + 1:il2 + nh)
+    wn = statev(iw + 1:iw + nh)
+    opn = .true.
+    ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
+    ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
+      ek(k) = 1.0_wp
+      gk(k) = 0.0_wp
+      if (enk(k) /= 0.0_wp) ek(k) = expm_small(par%lambda_h*enk(k))
+      if (enk(k) < 0.0_wp) gk(k) = par%lambda_h
     end do
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
@@ -485,11 +500,6 @@ contains
           if (statev(iw + h) > 0.0_wp) then
             na = na + 1
             idx(na) = k
-          else
-            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
-            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-            wn(h) = 0.0_wp
-            opn(h) = .true.
           end if
         end do
         do k0 = 1, na, CHUNK
@@ -502,6 +512,8 @@ contains
             gl1(i) = statev(il1 + h); gl2(i) = statev(il2 + h)
             gc(i) = statev(ic + h); gs(i) = statev(is + h); gt(i) = statev(it + h)
             gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
+            gw(i) = w(k); gwt(i) = statev(iw + h)
+            gf(i) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp); gg(i) = gk(k)
           end do
           call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
                                breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
@@ -511,36 +523,36 @@ contains
             info(2) = 180.0_wp*real(idx(k0) - 1, wp)/real(n, wp)
             return
           end if
+          ! packed arithmetic first (no indirection: it vectorises), then the scatter into
+          ! the new state and the weight sums in hexagon order
           do i = 1, nk
-            k = idx(k0 + i - 1)
-            h = (coh - 1)*n + k
-            f = 1.0_wp
-            g = 0.0_wp
-            if (enk(k) < 0.0_wp) then
-              f = exp(par%lambda_h*enk(k))
-              g = par%lambda_h
-            end if
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
-            cn(h) = bc(i)*fix
-            sn(h) = bsn(i)*fix
+            bc(i) = bc(i)*fix
+            bsn(i) = bsn(i)*fix
+            gwt(i) = gwt(i)*gf(i)
+            bw(i) = gw(i)*gwt(i)
+            a1e(i) = -bds1(1, i)*gl1n(i) + gg(i)*bs1(i)
+            a1t(i) = -bds1(2, i)*gl2n(i)
+            a2e(i) = -bds2(1, i)*gl1n(i) + gg(i)*bs2(i)
+            a2t(i) = -bds2(2, i)*gl2n(i)
+            ave(i) = -bdv(1, i)*gl1n(i) + gg(i)*bv(i)
+            avt(i) = -bdv(2, i)*gl2n(i)
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + idx(k0 + i - 1)
+            cn(h) = bc(i)
+            sn(h) = bsn(i)
             tn(h) = gtn(i)
             l1n(h) = gl1n(i)
             l2n(h) = gl2n(i)
-            wn(h) = statev(iw + h)*f
+            wn(h) = gwt(i)
             opn(h) = breg(i) == REGIME_OPEN
-            bw(i) = w(k)*wn(h)
             wsum = wsum + bw(i)
             if (breg(i) == REGIME_OPEN) then
               fo = fo + bw(i)
             else if (breg(i) /= REGIME_STICK) then
               fs = fs + bw(i)
             end if
-            a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
-            a1t(i) = -bds1(2, i)*l2n(h)
-            a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
-            a2t(i) = -bds2(2, i)*l2n(h)
-            ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
-            avt(i) = -bdv(2, i)*l2n(h)
           end do
           call love_chunk(zs, zt, nk, bw(1:nk), gp1(1:nk), gp2(1:nk), gp3(1:nk), bs1, bs2, bv, &
                           a1e, a1t, a2e, a2t, ave, avt)
@@ -568,45 +580,47 @@ contains
             info(2) = 180.0_wp*real(k0 - 1, wp)/real(n, wp)
             return
           end if
+          ! all hexagons of the batch alike (it vectorises), then the weight sums in hexagon
+          ! order, then the empty ones (weight 0) put back: they keep their state, add nothing
           do i = 1, nk
             k = k0 + i - 1
             h = (coh - 1)*n + k
-            wold = statev(iw + h)
-            if (wold == 0.0_wp) then
-              cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
-              l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-              wn(h) = 0.0_wp
-              opn(h) = .true.
-              bw(i) = 0.0_wp
-              bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-              a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-              ave(i) = 0.0_wp; avt(i) = 0.0_wp
-              cycle
-            end if
-            f = 1.0_wp
-            g = 0.0_wp
-            if (enk(k) < 0.0_wp) then
-              f = exp(par%lambda_h*enk(k))
-              g = par%lambda_h
-            end if
+            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+            g = gk(k)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(h) = bc(i)*fix
             sn(h) = bsn(i)*fix
-            wn(h) = wold*f
-            opn(h) = breg(i) == REGIME_OPEN
+            wn(h) = statev(iw + h)*f
             bw(i) = w(k)*wn(h)
-            wsum = wsum + bw(i)
-            if (breg(i) == REGIME_OPEN) then
-              fo = fo + bw(i)
-            else if (breg(i) /= REGIME_STICK) then
-              fs = fs + bw(i)
-            end if
             a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
             a1t(i) = -bds1(2, i)*l2n(h)
             a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
             a2t(i) = -bds2(2, i)*l2n(h)
             ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
             avt(i) = -bdv(2, i)*l2n(h)
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + k0 + i - 1
+            opn(h) = breg(i) == REGIME_OPEN
+            wsum = wsum + bw(i)
+            if (breg(i) == REGIME_OPEN) then
+              fo = fo + bw(i)
+            else if (breg(i) /= REGIME_STICK) then
+              fs = fs + bw(i)
+            end if
+          end do
+          do i = 1, nk
+            h = (coh - 1)*n + k0 + i - 1
+            if (statev(iw + h) /= 0.0_wp) cycle
+            ! the batch solve wrote the state of the empty hexagon: restore it
+            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
+            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
+            wn(h) = statev(iw + h)
+            opn(h) = .true.
+            bw(i) = 0.0_wp
+            bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
+            a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
+            ave(i) = 0.0_wp; avt(i) = 0.0_wp
           end do
           call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
                           pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
@@ -620,12 +634,8 @@ contains
           et = tr - en
           wold = statev(iw + h)
           ! survival factor of the cohort and d log(factor)/d en
-          f = 1.0_wp
-          g = 0.0_wp
-          if (en < 0.0_wp) then
-            f = exp(par%lambda_h*en)
-            g = par%lambda_h
-          end if
+          f = merge(ek(k), 1.0_wp, en < 0.0_wp)
+          g = gk(k)
           e1 = expm_small(-en*rm)
           e2 = expm_small(-et*rm)
           c = statev(ic + h)
@@ -634,14 +644,7 @@ contains
           l1 = statev(il1 + h)
           l2 = statev(il2 + h)
           if (wold == 0.0_wp) then
-            ! an empty cohort: its (sound) state is kept, it adds nothing
-            cn(h) = c
-            sn(h) = s
-            tn(h) = t
-            l1n(h) = l1
-            l2n(h) = l2
-            wn(h) = 0.0_wp
-            opn(h) = .true.
+            ! an empty cohort: its (sound) state is kept (copied above), it adds nothing
             bw(i) = 0.0_wp
             bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
             a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
@@ -694,33 +697,33 @@ contains
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
-    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb
-    do k0 = 1, n, CHUNK
-      nk = min(CHUNK, n - k0 + 1)
-      do k = k0, k0 + nk - 1
-        i = k - k0 + 1
-        en = enk(k)
-        wb(k) = 0.0_wp
-        bw(i) = 0.0_wp
-        bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-        a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-        ave(i) = 0.0_wp; avt(i) = 0.0_wp
-        if (.not. en > 0.0_wp) cycle
-        call birth_hexagon(par, cb, sb, l1b, l2b)
-        vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb. Only the
+    ! contractive directions are gathered (love_chunk of the others would add zeros)
+    call birth_hexagon(par, cb, sb, l1b, l2b)
+    vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+    bs1 = 0.0_wp; bs2 = 0.0_wp
+    a1e = 0.0_wp; a1t = 0.0_wp; a2e = 0.0_wp; a2t = 0.0_wp; avt = 0.0_wp
+    i = 0
+    do k = 1, n
+      wb(k) = 0.0_wp
+      if (enk(k) > 0.0_wp) then
         om = 0.0_wp
         do coh = 1, nc
           om = om + statev(iw + (coh - 1)*n + k)
         end do
-        wb(k) = om*(exp(par%lambda_h*en) - 1.0_wp)
+        wb(k) = om*(ek(k) - 1.0_wp)
+        i = i + 1
         bw(i) = w(k)
         bv(i) = wb(k)*vb
-        ave(i) = om*par%lambda_h*exp(par%lambda_h*en)*vb
+        ave(i) = om*par%lambda_h*ek(k)*vb
+        gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
         wsum = wsum + w(k)*wb(k)
-      end do
-      call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
-                      pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
-                      a2e, a2t, ave, avt)
+      end if
+      if (i == CHUNK .or. (k == n .and. i > 0)) then
+        call love_chunk(zs, zt, i, bw(1:i), gp1(1:i), gp2(1:i), gp3(1:i), bs1, bs2, bv, &
+                        a1e, a1t, a2e, a2t, ave, avt)
+        i = 0
+      end if
     end do
 
     acc%sdev = zs(1:3)
@@ -761,8 +764,16 @@ contains
                                            l1n, l2n, wn)
     end do
 
-    chk = asum + wsum + sum(sig) + sum(ddsdde) + sum(cn) + sum(sn) + sum(tn) + sum(l1n) &
-          + sum(l2n) + sum(wn)
+    ! (four independent partial sums, so that the loop vectorises, as in hmodel_update)
+    chk4 = 0.0_wp
+    do h = 1, nh - 3, 4
+      chk4 = chk4 + ((cn(h:h + 3) + sn(h:h + 3)) + (tn(h:h + 3) + l1n(h:h + 3)) &
+                     + (l2n(h:h + 3) + wn(h:h + 3)))
+    end do
+    do h = 4*(nh/4) + 1, nh
+      chk4(1) = chk4(1) + ((cn(h) + sn(h)) + (tn(h) + l1n(h)) + (l2n(h) + wn(h)))
+    end do
+    chk = asum + wsum + sum(sig) + sum(ddsdde) + ((chk4(1) + chk4(2)) + (chk4(3) + chk4(4)))
     if (.not. finite(chk)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
@@ -904,23 +915,52 @@ contains
   end subroutine merge_birth
 
   !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
-  !> (wb = 0) becomes a.
+  !> (wb = 0) becomes a. The mean angle is alpha_b + f (alpha_a - alpha_b), f = wa/(wa + wb),
+  !> with the difference from its sine and cosine and (cos, sin) of the mean by rotating b's:
+  !> for the small differences and weight fractions of a birth (f of order LAMBDA_H deps_nn)
+  !> by series, else by the intrinsics [choice: the births merge in every contractive
+  !> direction at every increment; atan2 twice and sincos there cost more than the hexagon
+  !> solves of the renewed cohorts]. Series: atan to t^17 for |t| < 0.1 (relative error
+  !> below 1e-18), cos and sin as in hex_solve_batch for |delta| < 0.05 (error below 1e-20).
   pure subroutine merge_hex(wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b)
     real(wp), intent(in) :: wa, ca, sa, ta, l1a, l2a   !! hexagon a: weight, cos, sin, T1, l1, l2
     real(wp), intent(inout) :: wb, cb, sb, tb, l1b, l2b  !! hexagon b, the result
-    real(wp) :: wt, a, d1, d2
+    real(wp) :: wt, f, d1, d2, sd, cd, x, x2, dl, q, sr, c
     if (.not. wa > 0.0_wp) return
     if (wb == 0.0_wp) then
       wb = wa; cb = ca; sb = sa; tb = ta; l1b = l1a; l2b = l2a
       return
     end if
     wt = wa + wb
-    a = (wa*atan2(sa, ca) + wb*atan2(sb, cb))/wt
+    f = wa/wt
     d1 = (wa*0.5_wp*l2a/sa + wb*0.5_wp*l2b/sb)/wt
     d2 = (wa*(l1a - l2a*ca/sa) + wb*(l1b - l2b*cb/sb))/wt
     tb = (wa*ta + wb*tb)/wt
-    cb = cos(a)
-    sb = sin(a)
+    ! alpha_a - alpha_b from its sine and cosine
+    sd = sa*cb - ca*sb
+    cd = ca*cb + sa*sb
+    if (cd > 0.0_wp .and. abs(sd) < 0.1_wp*cd) then
+      x = sd/cd
+      x2 = x*x
+      dl = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
+           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp &
+           - x2*(1.0_wp/15.0_wp - x2*(1.0_wp/17.0_wp)))))))))
+    else
+      dl = atan2(sd, cd)
+    end if
+    dl = f*dl
+    if (abs(dl) < 5.0e-2_wp) then
+      x2 = dl*dl
+      q = 1.0_wp - x2*(0.5_wp - x2*(1.0_wp/24.0_wp - x2*(1.0_wp/720.0_wp - x2*(1.0_wp/40320.0_wp))))
+      sr = dl*(1.0_wp - x2*(1.0_wp/6.0_wp - x2*(1.0_wp/120.0_wp - x2*(1.0_wp/5040.0_wp &
+           - x2*(1.0_wp/362880.0_wp)))))
+    else
+      q = cos(dl)
+      sr = sin(dl)
+    end if
+    c = cb
+    cb = c*q - sb*sr
+    sb = sb*q + c*sr
     l2b = 2.0_wp*d1*sb
     l1b = d2 + 2.0_wp*d1*cb
     wb = wt
