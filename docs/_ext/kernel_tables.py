@@ -1,36 +1,38 @@
-"""Sphinx extension: the PROPS and STATEV tables of every model, read from the installed
-kernel when the docs are built (``_generated/kernel_tables.md``, included by layout.md).
+"""Sphinx extension: the PROPS and STATEV tables of every model of the kernel's registry,
+read from the installed kernel when the docs are built (``_generated/kernel_tables.md``,
+included by layout.md).
 
-The names, units and meanings of PROPS and the names of STATEV are the kernel's own tables
-(``hmicro.<Model>.prop_table()``, ``.statev_names``); the H-model's STATEV meanings are those
-of ``hmicro.fe.layout``. Nothing here is typed by hand, so the pages cannot drift from the
-kernel.
+Names, units and meanings of PROPS and STATEV are the kernel's own tables (each model's
+``prop_table()`` and ``layout``, from ``hm_prop_info`` and ``hm_state_info``); the list of
+models is the registry's (``hmicro.kernel.api.models()``). Nothing here is typed by hand, so
+the pages cannot drift from the kernel.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
 import hmicro
-from hmicro.fe import layout
+from hmicro.kernel import api as K
 
 OUT = Path(__file__).resolve().parents[1] / "_generated" / "kernel_tables.md"
 
 
-def _blocks(names: list[str]) -> list[tuple[str, str]]:
-    """(index or index range, name or name range) with per-direction blocks collapsed."""
+def _blocks(entries) -> list[tuple[str, str, str, str]]:
+    """(index or index range, name or name range, unit, meaning) with per-direction blocks
+    collapsed."""
     rows, i = [], 0
-    while i < len(names):
-        name = names[i]
-        if not name[-3:].isdigit():
-            rows.append((str(i + 1), name))
+    while i < len(entries):
+        e = entries[i]
+        if not e.name[-3:].isdigit():
+            rows.append((str(i + 1), e.name, e.unit, e.meaning))
             i += 1
             continue
-        stem = name.rsplit("_", 1)[0]
+        stem = e.name.rsplit("_", 1)[0]
         j = i
-        while j + 1 < len(names) and names[j + 1].rsplit("_", 1)[0] == stem \
-                and names[j + 1][-3:].isdigit():
+        while j + 1 < len(entries) and entries[j + 1].name.rsplit("_", 1)[0] == stem \
+                and entries[j + 1].name[-3:].isdigit():
             j += 1
-        rows.append((f"{i + 1}..{j + 1}", f"{names[i]}..{names[j]}"))
+        rows.append((f"{i + 1}..{j + 1}", f"{e.name}..{entries[j].name}", e.unit, e.meaning))
         i = j + 1
     return rows
 
@@ -43,24 +45,30 @@ def _props(material) -> list[str]:
     return out
 
 
+#: the material whose values the tables show, per model id (a model added to the registry
+#: without one here fails the docs build)
+EXAMPLES = {
+    0: (lambda: hmicro.Elastic(E=50e6, nu=0.25, p0=100e3), "an example"),
+    1: (hmicro.HModel.paper_table2, "Table 2 in SI units"),
+    2: (hmicro.MicroDirectional.paper_table1,
+        "Table 1 in SI units with this project's DENS and LAMBDA"),
+}
+
+
 def tables_markdown() -> str:
-    h = hmicro.HModel.paper_table2()
-    m = hmicro.MicroDirectional.paper_table1()
-    out = ["## MODEL = 1: the H-microdirectional model (2D)", "",
-           f"### PROPS (CONSTANTS = {len(h.props)}; values: Table 2 in SI units)", ""]
-    out += _props(h)
-    out += ["", f"### STATEV (DEPVAR = {h.nstatv} for NDIR = {h.ndir})", "",
-            "| # | name | meaning |", "|---|---|---|"]
-    out += [f"| {i} | {n} | {meaning} |" for i, n, meaning in layout.statev_table(h.ndir)]
-    out += ["", "## MODEL = 2: the microdirectional model (3D)", "",
-            f"### PROPS (CONSTANTS = {len(m.props)}; values: Table 1 in SI units with this "
-            "project's DENS and LAMBDA)", ""]
-    out += _props(m)
-    out += ["", f"### STATEV (DEPVAR = {m.nstatv} for NDIR = {m.ndir})", "",
-            "Meanings: the STATEV table of [the microdirectional model](microdir.md).", "",
-            "| # | name |", "|---|---|"]
-    out += [f"| {i} | {n} |" for i, n in _blocks(m.statev_names)]
-    out += ["", "Units: any consistent system (SI above: N/m, m, Pa).", ""]
+    out = []
+    for model, title in K.models().items():
+        make, what = EXAMPLES[model]
+        mat = make()
+        out += [f"## MODEL = {model}: {title}", "",
+                f"### PROPS (CONSTANTS = {len(mat.props)}; values: {what})", ""]
+        out += _props(mat)
+        ndir = f" for NDIR = {mat.ndir}" if mat.ndir else ""
+        out += ["", f"### STATEV (DEPVAR = {mat.nstatv}{ndir})", "",
+                "| # | name | unit | meaning |", "|---|---|---|---|"]
+        out += [f"| {i} | {n} | {u} | {m} |" for i, n, u, m in _blocks(mat.layout.statev)]
+        out += [""]
+    out += ["Units: any consistent system (SI above: N/m, m, Pa).", ""]
     return "\n".join(out)
 
 
