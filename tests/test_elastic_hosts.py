@@ -12,28 +12,37 @@ NDIR = 0); on the first call from STRESS = 0 the initial stress is -P0 (tension 
    the first call from P0, the state header, and refused calls.
 2. The FE hosts (CalculiX, OOFEM, Kratos GeoMechanics through its UMAT law, the single-file
    Abaqus source), each on boundary value problems solved in closed form: a homogeneous strain
-   prescribed at every node (stress -P0 + D eps, the reactions sigma . n A), and uniaxial
-   stress in plane strain from an initial stress -p0 held by a lateral pressure (the axial
-   stress grows by E/(1 - nu^2) eps, the lateral strain is -nu/(1 - nu) eps, the
-   out-of-plane stress grows by nu times the axial one).
+   prescribed at every node (stress -P0 + D eps from the UMAT's first call at zero stress,
+   the reactions sigma . n A; with P0 = 0 in OOFEM, whose first STRESS is not exactly zero:
+   see its test), and uniaxial stress in plane strain from an initial stress -p0 held by a
+   lateral pressure (the axial stress grows by E/(1 - nu^2) eps, the lateral strain is
+   -nu/(1 - nu) eps, the out-of-plane stress grows by nu times the axial one), with the
+   decks of hmicro.fe (calculix.single_element_deck, oofem.single_element_deck,
+   kratos.single_element, single_element_3d, biaxial), which take any material with
+   ``props`` and ``nstatv``.
 
 What isotropic elasticity cannot see: a host that permutes the shear components consistently
 in and out (Kratos' xy, yz, xz; OOFEM's 23, 13, 12) gives the same answer, because D commutes
 with every permutation of the shear slots; that order is tested with the anisotropic
 microdirectional model in tests/test_kratos.py. D is symmetric, so a row/column-major
-confusion of DDSDDE is invisible too.
+confusion of DDSDDE is invisible too. The state header is checked where the host returns
+STATEV (CalculiX's SDV, OOFEM); Kratos' STATE_VARIABLES as hmicro.fe.kratos reads them back
+are zeros for every model (the UMAT does receive INIT = 1 after the first step), so nothing
+is asserted on them.
 
 Tolerances. The kernel paths are one IEEE evaluation of the same formulas: an entry of
--P0 + D de is a sum of at most 7 rounded terms, and the reference below evaluates it in
-another order, so the two differ by at most 2*7 ulps of the sum of the magnitudes of the
-terms (Higham's bound gamma_n for a dot product, twice); ULPS = 16 is asserted. A
-convention error (tensor instead of engineering shear, a sign, P0 missing or applied twice,
-a slot confused) is an O(1) relative error. The FE runs solve linear problems with the exact
-tangent, so one Newton correction reaches the answer to the linear solver's round-off
-(cond(K) eps, below 1e-12 for these meshes); asserted 1e-9 relative to the stress scale for
-hosts that return full-precision numbers (OOFEM, Kratos, the Abaqus stand-in), and the print
-precision for CalculiX's .dat (7 significant digits: 5e-7 relative per number, asserted
-1e-6 relative per number)."""
+-P0 + D de is a sum of at most 7 rounded terms, so the kernel's value and the reference
+below (another order, the moduli written another way) each lie within gamma_7 = 7u/(1 - 7u)
+(u = eps/2, Higham's bound for a sum of products) of the exact sum, relative to the sum S of
+the magnitudes of the terms, and the moduli round to within 5u: the two differ by less
+than (2 x 7 + 5)u = 9.5 eps S; 16 eps S (ULPS = 16) is asserted, per call and accumulated
+over the calls of a path. DDSDDE is asserted to 1 ulp of D. A convention error (tensor instead of engineering
+shear, a sign, P0 missing or applied twice, a slot confused) is an O(1) relative error.
+The FE runs solve linear problems with the exact tangent, so one Newton correction reaches
+the answer to the linear solver's round-off (cond(K) eps, below 1e-12 for these meshes);
+asserted 1e-9 relative to the stress scale where the host returns full-precision numbers
+(OOFEM, Kratos), and the print precision of CalculiX's .dat (7 significant digits: 5e-7
+relative per number, asserted 1e-6 relative per number plus 1e-9 of the stress scale)."""
 from __future__ import annotations
 
 import ctypes as C
@@ -611,7 +620,18 @@ Set 5 nodes 1 4
 """
 
 
-def _oofem_homogeneous(mat: Elastic, tmp_path):
+@needs_oofem
+def test_oofem_homogeneous_strain(tmp_path):
+    """OOFEM (quad1planestrain, NTENS = 6) with every node prescribed by eps_11, eps_22 and
+    gamma_12, 2 steps, no initial stress and P0 = 0: at every Gauss point and step the
+    strain is the prescribed one and the stress D (k/2 eps) (1e-9 of its scale):
+    sigma_12 = G gamma_12, sigma_33 = lambda (eps_11 + eps_22), no 13, 23; STATEV = (1, 0, 0).
+    [P0 = 0: OOFEM 2.6.0.dev1 hands the first call a STRESS that is not exactly zero (measured
+    with a logging UMAT: the 12 and 13 slots hold subnormal numbers, 2.4e-322 and 1.5e-323,
+    also with ``initialstress 6 0 0 0 0 0 0``), so the kernel starts from that STRESS as its
+    contract says and P0 never acts; OOFEM's initial stress is ``initialstress``, tested
+    below.]"""
+    mat = Elastic(p0=0.0)
     e3 = np.array([-1.0e-3, 0.3e-3, 0.9e-3])
     _, d = OO.run(homogeneous_strain_oofem_deck(mat, e3), workdir=tmp_path, timeout=120)
     assert d["stress"].shape == (2, 4, 6)
@@ -619,32 +639,10 @@ def _oofem_homogeneous(mat: Elastic, tmp_path):
     e[:, [0, 1, 3]] = np.array([[0.5], [1.0]])*e3
     np.testing.assert_allclose(d["strain"], e[:, None, :].repeat(4, 1), rtol=0,
                                atol=1e-12*np.abs(e3).max())
+    ref = (e @ mat.stiffness().T)[:, None, :].repeat(4, 1)
+    np.testing.assert_allclose(d["stress"], ref, rtol=0, atol=1e-9*np.abs(ref).max())
+    np.testing.assert_allclose(d["stress"][-1, :, 3], mat.g*0.9e-3, rtol=1e-12)
     np.testing.assert_array_equal(d["statev"], np.broadcast_to([1.0, 0.0, 0.0], (2, 4, 3)))
-    return d["stress"], (mat.initial(6) + e @ mat.stiffness().T)[:, None, :].repeat(4, 1)
-
-
-@needs_oofem
-def test_oofem_homogeneous_strain(tmp_path):
-    """OOFEM (quad1planestrain, NTENS = 6) with every node prescribed by eps_11, eps_22 and
-    gamma_12, 2 steps, from zero stress with P0 = 0: at every Gauss point and step the strain
-    is the prescribed one and the stress D (k/2 eps) (1e-9 of its scale): sigma_12 =
-    G gamma_12, sigma_33 = lambda (eps_11 + eps_22), no 13, 23; STATEV = (1, 0, 0)."""
-    mat = Elastic(p0=0.0)
-    stress, ref = _oofem_homogeneous(mat, tmp_path)
-    np.testing.assert_allclose(stress, ref, rtol=0, atol=1e-9*np.abs(ref).max())
-    np.testing.assert_allclose(stress[-1, :, 3], mat.g*0.9e-3, rtol=1e-12)
-
-
-@needs_oofem
-@pytest.mark.xfail(strict=True, reason=(
-    "OOFEM 2.6.0.dev1 loses PROPS' P0: the state the kernel initialised (INIT = 1) reaches "
-    "the call whose stress OOFEM keeps, with STRESS = 0, so no initial pressure is applied "
-    "(measured: the stress is D eps, without -P0); give the initial stress with OOFEM's "
-    "initialstress instead (hmicro.fe.oofem.single_element_deck does)"))
-def test_oofem_first_call_from_p0(tmp_path):
-    """The same run with P0 = 100 kPa: the contract says -P0 + D eps."""
-    stress, ref = _oofem_homogeneous(MAT, tmp_path)
-    np.testing.assert_allclose(stress, ref, rtol=0, atol=1e-9*MAT.p0)
 
 
 @needs_oofem
