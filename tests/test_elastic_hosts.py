@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import ctypes as C
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -566,7 +567,8 @@ def test_calculix_uniaxial_stress_plane_strain(ccx, tmp_path):
     right face, top shortened to 0.2 % in 4 increments: the lateral stress stays -p0, the
     axial stress is -p0 + E/(1 - nu^2) eps, sigma_33 = -p0 + nu E/(1 - nu^2) eps, the
     lateral strain -nu/(1 - nu) eps, the top reaction sigma_22 times the face (1 x 1); P0 of
-    PROPS (40 kPa) is not used since the first call has a non-zero STRESS."""
+    PROPS (40 kPa) is not used since the first call has a non-zero STRESS; each increment
+    converges in ccx's two iterations (the tangent is exact)."""
     res, datf = CX.run(CX.single_element_deck(MAT_HOST, P0_HOST, AXIAL, 4), ccx=ccx,
                        workdir=tmp_path, timeout=120)
     assert res.returncode == 0 and "Job finished" in res.stdout, res.stdout[-2000:]
@@ -582,6 +584,10 @@ def test_calculix_uniaxial_stress_plane_strain(ccx, tmp_path):
     rf = dat["rf_total"][:, 1]
     assert np.all(np.abs(rf - ref[:, 1]) <= _print_tol(ref[:, 1], P0_HOST))
     np.testing.assert_array_equal(dat["sdv"], np.broadcast_to([1.0, 0.0, 0.0], (4, 8, 3)))
+    # DDSDDE is the stiffness: every increment converges at ccx's second iteration (the
+    # first applies the prescribed displacement, the second finds the residual at round-off)
+    its = [int(m) for m in re.findall(r"^ iteration (\d+)\s*$", res.stdout, re.M)]
+    assert its.count(1) == 4 and max(its) == 2, its
 
 
 # --------------------------------------------------------------------------- OOFEM --
@@ -712,7 +718,8 @@ def test_kratos_umat_uniaxial_stress_plane_strain(tmp_path):
     stress -p0 (ApplyInitialUniformStressField), lateral pressure p0 on the right face, top
     shortened by 0.2 % in 4 steps: at every point the closed form of uniaxial stress in
     plane strain (1e-9 of p0); the top reaction is width sigma_22, the right face moves out
-    by width nu/(1 - nu) |eps| (1e-9 relative); P0 of PROPS is not used."""
+    by width nu/(1 - nu) |eps| (1e-9 relative); P0 of PROPS is not used; every step
+    converges in one Newton iteration (the tangent is exact)."""
     case = KR.biaxial(MAT_HOST, tmp_path, P0_HOST, "umat", axial_strain=AXIAL, steps=4)
     r = KR.run(tmp_path)
     w, h = case["width"], case["height"]
@@ -729,3 +736,4 @@ def test_kratos_umat_uniaxial_stress_plane_strain(tmp_path):
                                (w*lateral)[:, None].repeat(len(right), 1), rtol=1e-9)
     np.testing.assert_allclose(r.displacement[:, top, 1],
                                (h*eps)[:, None].repeat(len(top), 1), rtol=1e-12)
+    assert np.all(r.iterations == 1)      # DDSDDE is the stiffness: one Newton iteration
