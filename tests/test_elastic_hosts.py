@@ -60,7 +60,6 @@ import test_calculix as _ccx_tests
 import test_capi as _capi_tests
 import umat_ctypes
 from hmicro import _kernel, _kernelapi
-from hmicro import _errors
 from hmicro.fe import calculix as CX
 from hmicro.fe import kratos as KR
 from hmicro.fe import oofem as OO
@@ -327,21 +326,21 @@ def _bad(**kw):
 
 # (what is wrong, PROPS, NSTATV, strain increment, status, error class, text in the message)
 REFUSALS = [
-    ("NU = 0.5", lambda: _bad(nu=0.5), 3, None, 22, _errors.ConfigurationError,
+    ("NU = 0.5", lambda: _bad(nu=0.5), 3, None, 22, hmicro.ConfigurationError,
      ["PROPS(3) = NU = 0.5", "must be in (-1, 0.5)"]),
-    ("NU = -1", lambda: _bad(nu=-1.0), 3, None, 22, _errors.ConfigurationError,
+    ("NU = -1", lambda: _bad(nu=-1.0), 3, None, 22, hmicro.ConfigurationError,
      ["PROPS(3) = NU = -1", "must be in (-1, 0.5)"]),
-    ("E = 0", lambda: _bad(e=0.0), 3, None, 22, _errors.ConfigurationError,
+    ("E = 0", lambda: _bad(e=0.0), 3, None, 22, hmicro.ConfigurationError,
      ["PROPS(2) = E = 0", "> 0"]),
-    ("P0 < 0", lambda: _bad(p0=-1.0), 3, None, 22, _errors.ConfigurationError,
+    ("P0 < 0", lambda: _bad(p0=-1.0), 3, None, 22, hmicro.ConfigurationError,
      ["PROPS(4) = P0 = -1", ">= 0"]),
-    ("NPROPS = 3", lambda: MAT.props[:3], 3, None, 20, _errors.ConfigurationError,
+    ("NPROPS = 3", lambda: MAT.props[:3], 3, None, 20, hmicro.ConfigurationError,
      ["NPROPS = 3", "reads 4 (MODEL, E, NU, P0)"]),
-    ("NSTATV = 2", lambda: MAT.props, 2, None, 23, _errors.ConfigurationError,
+    ("NSTATV = 2", lambda: MAT.props, 2, None, 23, hmicro.ConfigurationError,
      ["NSTATV = 2, the model needs 3"]),
-    ("NaN strain", lambda: MAT.props, 3, np.nan, 10, _errors.IncrementError,
+    ("NaN strain", lambda: MAT.props, 3, np.nan, 10, hmicro.IncrementError,
      ["NaN or Inf", "stress and state unchanged"]),
-    ("increment > DE_MAX", lambda: MAT.props, 3, -1.5, 11, _errors.IncrementError,
+    ("increment > DE_MAX", lambda: MAT.props, 3, -1.5, 11, hmicro.IncrementError,
      ["principal magnitude 1.5 exceeds DE_MAX = 1"]),
 ]
 
