@@ -59,7 +59,8 @@ import test_abaqus_single_file as _abaqus_tests
 import test_calculix as _ccx_tests
 import test_capi as _capi_tests
 import umat_ctypes
-from hmicro import _kernel, _kernelapi
+from hmicro import _kernel
+from hmicro.kernel import api as _kernelapi
 from hmicro.fe import calculix as CX
 from hmicro.fe import kratos as KR
 from hmicro.fe import oofem as OO
@@ -106,6 +107,10 @@ class Elastic:
     def nstatv(self) -> int:
         return _kernelapi.nstatv_for(self.props)
 
+    @property
+    def layout(self):
+        return hmicro.kernel.layout_of(self.props)
+
     # the closed forms
     @property
     def g(self) -> float:
@@ -146,6 +151,13 @@ class Elastic:
 
 
 MAT = Elastic()
+
+
+def test_the_package_material_writes_the_same_props():
+    """hmicro.Elastic writes the PROPS this file assembles from the kernel's names."""
+    m = hmicro.Elastic(E=MAT.e, nu=MAT.nu, p0=MAT.p0)
+    assert np.array_equal(m.props, MAT.props) and m.nstatv == MAT.nstatv
+    assert np.array_equal(m.stiffness(), MAT.stiffness())
 
 
 def tolerance(stress0, dstran, mat: Elastic = MAT) -> np.ndarray:
