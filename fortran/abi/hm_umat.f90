@@ -1,6 +1,7 @@
 !> The UMAT translation layer: NTENS/NDI/NSHR and sign conventions, status to PNEWDT.
 !> No physics here. Steps of every call:
-!>   1. check the stress layout (NTENS = 4 plane strain, or 6 with zero out-of-plane strain);
+!>   1. check the stress layout (NTENS = 4: the first four Voigt components, plane strain or
+!>      axisymmetric; NTENS = 6: 3D; the 2D model then requires zero out-of-plane strain);
 !>   2. convert: FE convention (tension positive) -> model convention (compression positive),
 !>      by a change of sign of stress and strain; Voigt order 11, 22, 33, 12, 13, 23 and
 !>      engineering shear are kept. DDSDDE = d(-sig)/d(-eps) needs no sign change;

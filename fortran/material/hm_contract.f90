@@ -152,8 +152,9 @@ contains
       msg = bad_parameter_message(info, self%prop_name(i), self%prop_range(i, props))
     case (HM_ERR_NSTATV)
       msg = 'too few state variables: NSTATV = '//num(info(1))//', the model needs '// &
-            num(info(2))//' for NDIR = '//num(info(3))//' ('//trim(mi%nstatv_rule)//'); set '// &
-            '*DEPVAR to at least that'
+            num(info(2))
+      if (info(3) > 0.0_wp) msg = trim(msg)//' for NDIR = '//num(info(3))
+      msg = trim(msg)//' ('//trim(mi%nstatv_rule)//'); set *DEPVAR to at least that'
     case (HM_ERR_NTENS)
       msg = 'unsupported stress components: NTENS = '//num(info(1))//', NDI = '//num(info(2))// &
             ', NSHR = '//num(info(3))//'; '
