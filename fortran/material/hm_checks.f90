@@ -41,7 +41,7 @@ module hm_checks
   public :: check_model_props, de_max_ok, de_sub_min_for, substeps_ok, layout_name
   public :: state_header_ok, check_call, params_info, prop, common_message, de_sub_range
   public :: de_max_range, bad_parameter_message, state_message, state_entry, prop_entry
-  public :: table_row, first_nonfinite, no_stress
+  public :: table_row, first_nonfinite
 
 contains
 
@@ -102,15 +102,6 @@ contains
       end if
     end do
   end function first_nonfinite
-
-  !> Whether a first call's STRESS is "none given", so that the model starts from its P0:
-  !> every component zero or subnormal [choice: no physical stress is below the smallest
-  !> normal double, 2.2e-308; OOFEM 2.6 passes uninitialised subnormals (about 1e-322) in the
-  !> shear slots of a first call, which would otherwise hide P0].
-  pure logical function no_stress(sig)
-    real(wp), intent(in) :: sig(:)   !! stress components (any convention)
-    no_stress = all(abs(sig) < tiny(1.0_wp))
-  end function no_stress
 
   !> DE_MAX as given: 0 (the default) or within [DE_MAX_MIN, DE_MAX_MAX].
   pure logical function de_max_ok(x)

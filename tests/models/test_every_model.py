@@ -70,26 +70,6 @@ def test_isotropic_initial_state_is_exact(model):
 
 
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_subnormal_first_stress_counts_as_none(model):
-    """A first-call STRESS of zeros and subnormals (OOFEM passes uninitialised ~1e-322 in the
-    shear slots) starts from P0 like STRESS = 0, bit for bit."""
-    mat = MODELS[model]
-    n = mat.ntens
-    garbage = np.zeros(n)
-    garbage[3:] = [2.4e-322, 1.5e-323, 5e-324][:n - 3]
-    a, b = np.zeros(n), garbage
-    out = []
-    for s in (a, b):
-        statev = np.zeros(mat.nstatv)
-        st = s.copy()
-        status, _info = _update(st, statev, LOAD[n], mat.props, n)
-        assert status == 0
-        out.append((st, statev))
-    assert out[0][0].tobytes() == out[1][0].tobytes()
-    assert out[0][1].tobytes() == out[1][1].tobytes()
-
-
-@pytest.mark.parametrize("model", sorted(MODELS))
 def test_ddsdde_equals_the_finite_difference_of_the_update(model):
     """DDSDDE is the derivative of the stress the call returns (central differences,
     h = 1e-8), from a loaded state, to the model's tolerance."""

@@ -24,7 +24,7 @@ module elas_model
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, RANGE_LEN, S_INIT, S_MODEL, S_NDIR, &
                        DE_MAX_MAX, check_model_props, check_call, params_info, state_message, &
-                       table_row, no_stress
+                       table_row
   use hm_contract, only: material_model, model_info
   implicit none
   private
@@ -183,7 +183,7 @@ contains
         info(1:3) = sig(1:3)
         return
       end if
-      if (no_stress(sig)) s0 = [p0, p0, p0, 0.0_wp, 0.0_wp, 0.0_wp]
+      if (all(sig == 0.0_wp)) s0 = [p0, p0, p0, 0.0_wp, 0.0_wp, 0.0_wp]
     end if
     d = elastic_stiffness(e, nu)
     s = s0 + matmul(d, deps)

@@ -12,7 +12,7 @@ module hmod_model
   use hm_tensor, only: strain_emax_2d
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, check_call, params_info, prop, &
-                       state_message, state_entry, no_stress
+                       state_message, state_entry
   use hm_contract, only: material_model, model_info
   use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
                         hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG
@@ -137,7 +137,7 @@ contains
         return
       end if
       sig0 = sig([1, 2, 4])
-      if (no_stress(sig0)) sig0 = [par%p0, par%p0, 0.0_wp]
+      if (all(sig0 == 0.0_wp)) sig0 = [par%p0, par%p0, 0.0_wp]
       ! overlaps representable at the initial pressure (KAPPA_MAX)
       p = 0.5_wp*(sig0(1) + sig0(2))
       if (p > 0.0_wp) then

@@ -11,7 +11,7 @@ module mdir_model
   use hm_tensor, only: strain_emax
   use hm_checks, only: HM_MSG_LEN, PROP_NAME_LEN, PROP_UNIT_LEN, PROP_DESC_LEN, STATE_NAME_LEN, &
                        STATE_UNIT_LEN, STATE_DESC_LEN, check_call, params_info, prop, &
-                       state_message, state_entry, no_stress
+                       state_message, state_entry
   use hm_contract, only: material_model, model_info
   use mdir_props, only: MDIR_ID, mdir_params, mdir_params_from_props, mdir_prop_info, &
                         mdir_prop_range, MDIR_NPROPS, MDP_NDIR
@@ -136,7 +136,7 @@ contains
         return
       end if
       sig0 = sig
-      if (no_stress(sig0)) sig0 = [par%p0, par%p0, par%p0, 0.0_wp, 0.0_wp, 0.0_wp]
+      if (all(sig0 == 0.0_wp)) sig0 = [par%p0, par%p0, par%p0, 0.0_wp, 0.0_wp, 0.0_wp]
       call microdir_init(par, sig0, st, sg, status, info)
       if (status /= HM_OK) return
       sig_start = sg
