@@ -365,7 +365,9 @@ contains
 
     ! Commit only a finite update: one sum over the new state (a sum of finite numbers of
     ! this size is finite; NaN and Inf propagate), the stress, the tangent and the volume.
-    ! (four independent partial sums, so that the loop vectorises)
+    ! (four independent partial sums, so that the loop vectorises; a count in the loop that
+    ! makes the state measured 1.4 % of a call, this pass 0.5 %)
+    !<check-cost> without: chk = asum
     chk4 = 0.0_wp
     do k = 1, n - 3, 4
       chk4 = chk4 + ((cn(k:k + 3) + sn(k:k + 3)) + (tn(k:k + 3) + l1n(k:k + 3) + l2n(k:k + 3)))
@@ -374,7 +376,9 @@ contains
       chk4(1) = chk4(1) + ((cn(k) + sn(k)) + (tn(k) + l1n(k) + l2n(k)))
     end do
     chk = asum + sum(sig) + sum(ddsdde) + ((chk4(1) + chk4(2)) + (chk4(3) + chk4(4)))
-    if (.not. (finite(chk) .and. acc%vsum > 0.0_wp)) then
+    !</check-cost>
+    ! (finite() written out: it is not inlined across modules)
+    if (.not. (abs(chk) <= huge(chk) .and. acc%vsum > 0.0_wp)) then
       status = HM_ERR_NO_CONVERGENCE
       info = 0.0_wp
       sig = 0.0_wp

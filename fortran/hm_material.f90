@@ -294,8 +294,10 @@ contains
       call first_update(par, sig0, d2, statev(1:need), sig2, dd2, sig_start, status, info)
     else
       ! (d1, d2 >= 0.1 d0: an overlap of 90 % of the grain diameter is no state of the model)
+      !<check-cost> without: bad = 0
       bad = hmodel_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
                             0.1_wp*par%d0, par%ncoh)
+      !</check-cost>
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]

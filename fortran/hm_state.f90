@@ -49,6 +49,7 @@
 !> | 19 + 3*NDIR ..          | OMEGA_k     | -      | contact density relative to the initial one    |
 module hm_state
   use hm_kinds, only: wp, finite
+  use, intrinsic :: iso_fortran_env, only: int64
   implicit none
   private
 
@@ -209,8 +210,9 @@ contains
     real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
     real(wp), intent(in) :: dmin       !! smallest branch length d1, d2 of a sound state (length)
     integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
-    integer :: k, ic, is, it, i1, i2, nbad, ndir, nc, iw, c0
-    real(wp) :: c, s, ws
+    integer :: k, ic, is, it, i1, i2, ndir, nc, iw, c0
+    integer(int64) :: nbad
+    real(wp) :: c, s, ws, a, b, dmin2, x
     bad = 0
     nc = 1
     if (present(ncoh)) nc = ncoh
@@ -239,20 +241,27 @@ contains
     it = block_start(IB_T1, ndir) - 1
     i1 = block_start(IB_L1, ndir) - 1
     i2 = block_start(IB_L2, ndir) - 1
-    nbad = 0
-    ! branch-free (one select per test, so that the loop vectorises); every test is written
-    ! so that NaN fails it
+    ! Branch-free, so that the loop vectorises. The tests of a hexagon are chained in one value
+    ! (x stays 1 while every test holds; merge is a select, not a branch, and the chain lets
+    ! the compiler combine the tests as masks) and counted once, in a 64-bit count: one lane
+    ! per hexagon like the doubles' (a count per test, or a 32-bit count, repacks the masks at
+    ! every test, which cost more than the tests). Every test is written so that NaN fails it:
     ! NaN in c, s or T1 fails its own test; NaN or Inf in a length makes L1 + L2 non-finite
-    ! (min() need not see a NaN)
+    ! (min() need not see a NaN). dmin2*s is 2*s*dmin exactly (both one rounding of the product).
+    dmin2 = 2.0_wp*dmin
+    nbad = 0
     do k = 1, ndir
       c = statev(ic + k)
       s = statev(is + k)
-      nbad = nbad + merge(0, 1, abs(c*c + s*s - 1.0_wp) <= UNIT_TOL) &
-             + merge(0, 1, min(s, statev(i1 + k), statev(i2 + k)) > 0.0_wp) &
-             + merge(0, 1, abs(statev(it + k)) <= tmax) &
-             + merge(0, 1, statev(i1 + k) + statev(i2 + k) <= huge(c)) &
-             + merge(0, 1, statev(i2 + k) >= 2.0_wp*s*dmin) &
-             + merge(0, 1, s*statev(i1 + k) - c*statev(i2 + k) >= s*dmin)
+      a = statev(i1 + k)
+      b = statev(i2 + k)
+      x = merge(1.0_wp, 0.0_wp, abs(c*c + s*s - 1.0_wp) <= UNIT_TOL)
+      x = merge(x, 0.0_wp, min(s, a, b) > 0.0_wp)
+      x = merge(x, 0.0_wp, abs(statev(it + k)) <= tmax)
+      x = merge(x, 0.0_wp, a + b <= huge(c))
+      x = merge(x, 0.0_wp, b >= dmin2*s)
+      x = merge(x, 0.0_wp, s*a - c*b >= s*dmin)
+      nbad = nbad + merge(0_int64, 1_int64, x > 0.0_wp)
     end do
     if (nbad > 0) then
       ! the first offending entry, for the message (only on the way out)
@@ -270,14 +279,15 @@ contains
         if (bad /= 0) return
       end do
     end if
-    if (.not. (statev(IS_VOID) > -1.0_wp .and. finite(statev(IS_VOID)))) bad = IS_VOID
+    ! (bounds written out: finite() is not inlined across modules)
+    if (.not. (statev(IS_VOID) > -1.0_wp .and. statev(IS_VOID) <= huge(1.0_wp))) bad = IS_VOID
     if (.not. (statev(IS_FRAC_SLIDE) >= 0.0_wp .and. statev(IS_FRAC_SLIDE) <= 1.0_wp)) then
       bad = IS_FRAC_SLIDE
     end if
     if (.not. (statev(IS_FRAC_OPEN) >= 0.0_wp .and. statev(IS_FRAC_OPEN) <= 1.0_wp)) then
       bad = IS_FRAC_OPEN
     end if
-    if (.not. (statev(IS_NSUB) >= 0.0_wp .and. finite(statev(IS_NSUB)))) bad = IS_NSUB
+    if (.not. (statev(IS_NSUB) >= 0.0_wp .and. statev(IS_NSUB) <= huge(1.0_wp))) bad = IS_NSUB
   end function hmodel_state_ok
 
   !> Cheap invariants of a microdirectional state with `ndir` directions (header already
