@@ -6,10 +6,12 @@ Table 2's parameters) is checked by saving on the old build and comparing on the
 
     python tools/bitid_paths.py save before.npz     # on the old build
     python tools/bitid_paths.py cmp before.npz      # on the new build: "ALL BIT-IDENTICAL"
+    python tools/bitid_paths.py --md save md.npz    # the microdirectional paths (paths_md)
 
 Paths: drained compression and extension (NDIR 90 and 36, increments 1e-4 and 2e-3), the same
 through sub-increments (DE_SUB = 2e-5: the scalar hexagon solve), cyclic shear, strain-controlled
 extension, an anisotropic initial stress and NTENS = 6.
+With --md, the microdirectional model's paths instead (paths_md).
 """
 import sys
 
@@ -75,12 +77,42 @@ def paths():
     }
 
 
+def paths_md():
+    """Microdirectional paths: triaxial-like compression through the appearance of the
+    extinction cone (NDIR 151, THETA_E 32, increments 1e-4: one sub-increment), the same with
+    ten sub-increments (1e-3) and without the cone, NDIR 43 and 295, extension to open
+    contacts, cyclic shear with reversals (sliding and re-sticking), an anisotropic initial
+    stress, NTENS = 4 and a cone that is wider than some cells (THETA_E 5)."""
+    md = hmicro.MicroDirectional.paper_table1
+    comp = [[-1e-4, 4e-5, 4e-5, 0, 0, 0]]*200
+    comp_big = [[-1e-3, 4e-4, 4e-4, 0, 0, 0]]*30
+    ext = [[1e-4, -3e-5, -3e-5, 0, 0, 0]]*150
+    cyc = ([[-1e-4, 2e-5, 3e-5, 1.5e-4, -5e-5, 2e-5]]*40 + [[5e-5, -1e-5, 0, -1e-4, 4e-5, 0]]*60
+           + [[1e-4, 1e-4, -5e-5, 0, 0, 3e-5]]*30)
+    return {
+        "md_comp151": run_path(md(), comp, ntens=6, p0=109e3),
+        "md_comp151_sub": run_path(md(), comp_big, ntens=6, p0=109e3),
+        "md_comp151_nocone": run_path(md(theta_e=0.0), comp_big, ntens=6, p0=109e3),
+        "md_comp43": run_path(md(ndir=43), comp, ntens=6, p0=109e3),
+        "md_comp295_sub": run_path(md(ndir=295), comp_big[:15], ntens=6, p0=109e3),
+        "md_ext43": run_path(md(ndir=43), ext, ntens=6, p0=109e3),
+        "md_cyc43": run_path(md(ndir=43, theta_e=40.0), cyc, ntens=6, p0=109e3),
+        "md_cyc43_sub": run_path(md(ndir=43, de_sub=2e-5), cyc, ntens=6, p0=109e3),
+        "md_aniso": run_path(md(ndir=43), comp[:100], ntens=6,
+                             stress0=[-120e3, -100e3, -110e3, 5e3, -3e3, 2e3]),
+        "md_ntens4": run_path(md(ndir=43), [[-1e-4, 3e-5, 3e-5, 1e-5]]*100, ntens=4, p0=109e3),
+        "md_narrow": run_path(md(ndir=151, theta_e=5.0), comp_big[:20], ntens=6, p0=109e3),
+    }
+
+
 def main(argv):
+    md = "--md" in argv
+    argv = [a for a in argv if a != "--md"]
     if len(argv) != 3 or argv[1] not in ("save", "cmp"):
-        print("usage: bitid_paths.py save|cmp FILE.npz", file=sys.stderr)
+        print("usage: bitid_paths.py [--md] save|cmp FILE.npz", file=sys.stderr)
         return 2
     mode, fn = argv[1], argv[2]
-    r = paths()
+    r = paths_md() if md else paths()
     if mode == "save":
         np.savez(fn, **r)
         print(f"saved {len(r)} paths to {fn}")
