@@ -134,8 +134,18 @@ for (_d, _n, w) in rules:
                  f"      n(3, :) = Z{tag}\n      w = W{tag}\n"
                  f"      t1(1, :) = AX{tag}\n      t1(2, :) = AY{tag}\n      t1(3, :) = AZ{tag}\n"
                  f"      t2(1, :) = BX{tag}\n      t2(2, :) = BY{tag}\n      t2(3, :) = BZ{tag}")
+tags = [f"{len(w):03d}" for (_d, _n, w) in rules]
+starts = [0]
+for (_d, _n, w) in rules[:-1]:
+    starts.append(starts[-1] + len(w))
+out.append("  ! every rule, one after the other (sphere_rule_columns)")
+out.append(f"  integer, parameter :: RULE_START(NRULES) = [{', '.join(map(str, starts))}]")
+for name in ("X", "Y", "Z", "AX", "AY", "AZ", "BX", "BY", "BZ", "W"):
+    parts = ", ".join(f"{name}{t}" for t in tags)
+    out.append(f"  real(wp), parameter :: ALL_{name}(*) = [ &")
+    out.append(f"    {parts}]")
 out.append("""
-  public :: sphere_rule_index, sphere_rule
+  public :: sphere_rule_index, sphere_rule, sphere_rule_columns
 
 contains
 
@@ -170,6 +180,34 @@ contains
       return
     end select
   end subroutine sphere_rule
+
+  !> The same rule by columns, one direction a row (structure of arrays, for loops over the
+  !> directions): r(:, 1:3) = n, r(:, 4:6) = t1, r(:, 7:9) = t2, r(:, 10) = w (all zero when
+  !> `ndir` is not one of RULE_NDIR).
+  pure subroutine sphere_rule_columns(ndir, r)
+    integer, intent(in) :: ndir            !! number of directions
+    real(wp), intent(out) :: r(ndir, 10)   !! n, t1, t2 (-) and w (-) by columns
+    integer :: i, o
+    i = sphere_rule_index(ndir)
+    if (i == 0) then
+      r = 0.0_wp
+      return
+    end if
+    ! (slices of the tables of all rules at an offset known at run time only: the copies of
+    ! constant arrays by select case, as sphere_rule makes them, were miscompiled here by
+    ! gfortran 12.2 at -O2 -mtune=native, one 4-value store of a column broadcast wrongly)
+    o = RULE_START(i)
+    r(:, 1) = ALL_X(o + 1:o + ndir)
+    r(:, 2) = ALL_Y(o + 1:o + ndir)
+    r(:, 3) = ALL_Z(o + 1:o + ndir)
+    r(:, 4) = ALL_AX(o + 1:o + ndir)
+    r(:, 5) = ALL_AY(o + 1:o + ndir)
+    r(:, 6) = ALL_AZ(o + 1:o + ndir)
+    r(:, 7) = ALL_BX(o + 1:o + ndir)
+    r(:, 8) = ALL_BY(o + 1:o + ndir)
+    r(:, 9) = ALL_BZ(o + 1:o + ndir)
+    r(:, 10) = ALL_W(o + 1:o + ndir)
+  end subroutine sphere_rule_columns
 
 end module hm_sphere""")
 print("\n".join(out))

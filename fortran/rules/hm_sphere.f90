@@ -3379,8 +3379,30 @@ module hm_sphere
     -4.54826275296501686e-02_wp,  4.54826275296501686e-02_wp,  4.54826275296501686e-02_wp,  9.95942482988448674e-01_wp, &
      9.95942482988448674e-01_wp,  9.95942482988448674e-01_wp,  9.95942482988448674e-01_wp, -4.54826275296501686e-02_wp, &
      4.54826275296501686e-02_wp, -4.54826275296501686e-02_wp,  4.54826275296501686e-02_wp]
+  ! every rule, one after the other (sphere_rule_columns)
+  integer, parameter :: RULE_START(NRULES) = [0, 7, 20, 39, 64, 107, 162, 235, 320, 417, 568, 743, 960]
+  real(wp), parameter :: ALL_X(*) = [ &
+    X007, X013, X019, X025, X043, X055, X073, X085, X097, X151, X175, X217, X295]
+  real(wp), parameter :: ALL_Y(*) = [ &
+    Y007, Y013, Y019, Y025, Y043, Y055, Y073, Y085, Y097, Y151, Y175, Y217, Y295]
+  real(wp), parameter :: ALL_Z(*) = [ &
+    Z007, Z013, Z019, Z025, Z043, Z055, Z073, Z085, Z097, Z151, Z175, Z217, Z295]
+  real(wp), parameter :: ALL_AX(*) = [ &
+    AX007, AX013, AX019, AX025, AX043, AX055, AX073, AX085, AX097, AX151, AX175, AX217, AX295]
+  real(wp), parameter :: ALL_AY(*) = [ &
+    AY007, AY013, AY019, AY025, AY043, AY055, AY073, AY085, AY097, AY151, AY175, AY217, AY295]
+  real(wp), parameter :: ALL_AZ(*) = [ &
+    AZ007, AZ013, AZ019, AZ025, AZ043, AZ055, AZ073, AZ085, AZ097, AZ151, AZ175, AZ217, AZ295]
+  real(wp), parameter :: ALL_BX(*) = [ &
+    BX007, BX013, BX019, BX025, BX043, BX055, BX073, BX085, BX097, BX151, BX175, BX217, BX295]
+  real(wp), parameter :: ALL_BY(*) = [ &
+    BY007, BY013, BY019, BY025, BY043, BY055, BY073, BY085, BY097, BY151, BY175, BY217, BY295]
+  real(wp), parameter :: ALL_BZ(*) = [ &
+    BZ007, BZ013, BZ019, BZ025, BZ043, BZ055, BZ073, BZ085, BZ097, BZ151, BZ175, BZ217, BZ295]
+  real(wp), parameter :: ALL_W(*) = [ &
+    W007, W013, W019, W025, W043, W055, W073, W085, W097, W151, W175, W217, W295]
 
-  public :: sphere_rule_index, sphere_rule
+  public :: sphere_rule_index, sphere_rule, sphere_rule_columns
 
 contains
 
@@ -3557,5 +3579,33 @@ contains
       return
     end select
   end subroutine sphere_rule
+
+  !> The same rule by columns, one direction a row (structure of arrays, for loops over the
+  !> directions): r(:, 1:3) = n, r(:, 4:6) = t1, r(:, 7:9) = t2, r(:, 10) = w (all zero when
+  !> `ndir` is not one of RULE_NDIR).
+  pure subroutine sphere_rule_columns(ndir, r)
+    integer, intent(in) :: ndir            !! number of directions
+    real(wp), intent(out) :: r(ndir, 10)   !! n, t1, t2 (-) and w (-) by columns
+    integer :: i, o
+    i = sphere_rule_index(ndir)
+    if (i == 0) then
+      r = 0.0_wp
+      return
+    end if
+    ! (slices of the tables of all rules at an offset known at run time only: the copies of
+    ! constant arrays by select case, as sphere_rule makes them, were miscompiled here by
+    ! gfortran 12.2 at -O2 -mtune=native, one 4-value store of a column broadcast wrongly)
+    o = RULE_START(i)
+    r(:, 1) = ALL_X(o + 1:o + ndir)
+    r(:, 2) = ALL_Y(o + 1:o + ndir)
+    r(:, 3) = ALL_Z(o + 1:o + ndir)
+    r(:, 4) = ALL_AX(o + 1:o + ndir)
+    r(:, 5) = ALL_AY(o + 1:o + ndir)
+    r(:, 6) = ALL_AZ(o + 1:o + ndir)
+    r(:, 7) = ALL_BX(o + 1:o + ndir)
+    r(:, 8) = ALL_BY(o + 1:o + ndir)
+    r(:, 9) = ALL_BZ(o + 1:o + ndir)
+    r(:, 10) = ALL_W(o + 1:o + ndir)
+  end subroutine sphere_rule_columns
 
 end module hm_sphere

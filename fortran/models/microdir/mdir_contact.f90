@@ -1,6 +1,6 @@
 !> One contact direction of the microdirectional model (paper section 2.1, Eqs 4-5): its finite
 !> incremental response to a prescribed relative displacement, with the sensitivities needed for
-!> the consistent tangent. Pure, scalar, no state of its own.
+!> the consistent tangent. Pure, no state of its own.
 !>
 !> Variables are scaled by the stress scale of the model so that they carry stress units:
 !>     g = 2 r_g N_v F   (directional force, stress),   v = u / (2 r_g)   (strain),
@@ -32,59 +32,62 @@ module mdir_contact
     real(wp) :: mu = 0.0_wp   !! tan(phi_g)
   end type contact_params
 
-  public :: contact_step
+  public :: contact_steps
 
 contains
 
-  !> One increment dv = (dv_n, dv_t1, dv_t2) of one contact direction, from the state
-  !> z = (gn, gt1, gt2). Returns the new state, its regime and the Jacobians
-  !> dzdz = d z_new / d z_old and dzdv = d z_new / d dv (exact, away from regime switches).
-  pure subroutine contact_step(cp, z, dv, znew, regime, dzdz, dzdv)
+  !> One increment of every direction k = 1..n (structure of arrays: a column a component, one
+  !> loop over the directions that vectorises): from the states z(k, :) = (gn, gt1, gt2) and
+  !> the increments dv(k, :) = (dv_n, dv_t1, dv_t2), the new states zn(k, :), their regimes and
+  !> the Jacobians (exact, away from regime switches), which have the same form in every regime:
+  !>     d zn / d z  = [1 0 0; c1 m11 m12; c2 m12 m22],
+  !>     d zn / d dv = [E_n 0 0; c1 E_n, E_t m11, E_t m12; c2 E_n, E_t m12, E_t m22],
+  !> jac(k, :) = (c1, c2, m11, m12, m22): open (0, 0, 0, 0, 0), stick (0, 0, 1, 0, 1), slide
+  !> c = mu u and m = r (I - u u^T), with u = gt*/|gt*| and r = mu gn/|gt*| (Eq. 5b).
+  pure subroutine contact_steps(cp, n, z, dv, zn, regime, jac)
     type(contact_params), intent(in) :: cp   !! constants
-    real(wp), intent(in) :: z(3)             !! old state (gn, gt1, gt2) (stress)
-    real(wp), intent(in) :: dv(3)            !! increment (dv_n, dv_t1, dv_t2) (-)
-    real(wp), intent(out) :: znew(3)         !! new state (stress)
-    integer, intent(out) :: regime           !! CONTACT_* of the new state
-    real(wp), intent(out) :: dzdz(3, 3)      !! d znew / d z (-)
-    real(wp), intent(out) :: dzdv(3, 3)      !! d znew / d dv (stress)
-    real(wp) :: gn, ts(2), tn, lim, r, u(2)
+    integer, intent(in) :: n                 !! number of directions
+    real(wp), intent(in) :: z(n, 3)          !! old states (gn, gt1, gt2) (stress)
+    real(wp), intent(in) :: dv(n, 3)         !! increments (dv_n, dv_t1, dv_t2) (-)
+    real(wp), intent(out) :: zn(n, 3)        !! new states (stress)
+    integer, intent(out) :: regime(n)        !! CONTACT_* of the new states
+    real(wp), intent(out) :: jac(n, 5)       !! (c1, c2, m11, m12, m22) (-)
+    real(wp) :: gn, ts1, ts2, tn, lim, r, u1, u2, tq, fs, fk, fc, w1, w2
+    integer :: k
 
-    dzdz = 0.0_wp
-    dzdv = 0.0_wp
-    gn = z(1) + cp%en*dv(1)                  ! Eq. 5a
-    znew(1) = gn
-    dzdz(1, 1) = 1.0_wp
-    dzdv(1, 1) = cp%en
-    if (.not. (gn > 0.0_wp)) then            ! open: no tangential force
-      znew(2:3) = 0.0_wp
-      regime = CONTACT_OPEN
-      return
-    end if
-    ts = z(2:3) + cp%et*dv(2:3)              ! elastic predictor
-    tn = sqrt(ts(1)*ts(1) + ts(2)*ts(2))
-    lim = cp%mu*gn                           ! Coulomb limit on the end-of-step normal force
-    if (tn <= lim) then
-      znew(2:3) = ts
-      regime = CONTACT_STICK
-      dzdz(2, 2) = 1.0_wp
-      dzdz(3, 3) = 1.0_wp
-      dzdv(2, 2) = cp%et
-      dzdv(3, 3) = cp%et
-      return
-    end if
-    ! Eq. 5b: projection onto the Coulomb circle of radius mu gn
-    regime = CONTACT_SLIDE
-    u = ts/tn
-    znew(2:3) = lim*u
-    r = lim/tn
-    ! d gt / d ts = r (I - u u^T);  d gt / d gn = mu u
-    dzdz(2, 2) = r*(1.0_wp - u(1)*u(1))
-    dzdz(2, 3) = -r*u(1)*u(2)
-    dzdz(3, 2) = dzdz(2, 3)
-    dzdz(3, 3) = r*(1.0_wp - u(2)*u(2))
-    dzdv(2:3, 2:3) = cp%et*dzdz(2:3, 2:3)
-    dzdz(2:3, 1) = cp%mu*u
-    dzdv(2:3, 1) = cp%mu*u*cp%en
-  end subroutine contact_step
+    ! (distinct arrays: no dependence between the directions)
+    !GCC$ ivdep
+    do k = 1, n
+      gn = z(k, 1) + cp%en*dv(k, 1)                  ! Eq. 5a
+      ts1 = z(k, 2) + cp%et*dv(k, 2)                 ! elastic predictor
+      ts2 = z(k, 3) + cp%et*dv(k, 3)
+      tn = sqrt(ts1*ts1 + ts2*ts2)
+      lim = cp%mu*gn                                 ! Coulomb limit on the end-of-step gn
+      ! Eq. 5b, projection onto the Coulomb circle of radius mu gn, and its derivatives
+      ! d gt / d gn = mu u, d gt / d ts = r (I - u u^T), used when sliding (tq = tn then). Every
+      ! lane computes them with |u|, |r| <= 1 (no lane raises a flag), and the regimes select
+      ! by factors 0 and 1 (exact: a loop without branches, which vectorises)
+      tq = max(tn, abs(lim), tiny(1.0_wp))
+      u1 = ts1/tq
+      u2 = ts2/tq
+      r = lim/tq
+      ! closed: fc = 1 (gn > 0; gn = +0 counts as closed with no force, the same forces as
+      ! open); sticking: fk = 1 (|gt*| <= mu gn); sliding: fs = 1 (sign, not a test: no branch)
+      fc = 0.5_wp - sign(0.5_wp, -gn)
+      fk = fc*(0.5_wp + sign(0.5_wp, lim - tn))
+      fs = fc - fk
+      zn(k, 1) = gn
+      zn(k, 2) = fk*ts1 + fs*(lim*u1)
+      zn(k, 3) = fk*ts2 + fs*(lim*u2)
+      regime(k) = CONTACT_OPEN - int(fc)*(CONTACT_OPEN - CONTACT_SLIDE) - int(fk)*(CONTACT_SLIDE - CONTACT_STICK)
+      jac(k, 1) = fs*(cp%mu*u1)
+      jac(k, 2) = fs*(cp%mu*u2)
+      w1 = 1.0_wp - u1*u1
+      w2 = 1.0_wp - u2*u2
+      jac(k, 3) = fs*(r*w1) + fk
+      jac(k, 4) = fs*(-r*u1*u2)
+      jac(k, 5) = fs*(r*w2) + fk
+    end do
+  end subroutine contact_steps
 
 end module mdir_contact

@@ -39,15 +39,21 @@ module mdir_physics
   use mdir_state, only: MDS_NCONT, MDS_FRAC_SLIDE, MDS_FRAC_OPEN, MDS_NSUB, &
                       MDS_FRAC_CONE, MDS_EPS, MDS_AXIS, MDS_HAS_CONE, MDB_GN, MDB_GT1, MDB_GT2, MDB_OMEGA, &
                       mdir_block_start
-  use hm_sphere, only: sphere_rule
+  use hm_sphere, only: sphere_rule, sphere_rule_columns
   use hm_substep, only: substep_count
   use hm_tensor, only: sym_eigen, strain_tensor, strain_emax, voigt_rows
-  use mdir_contact, only: contact_params, contact_step, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
+  use mdir_contact, only: contact_params, contact_steps, CONTACT_STICK, CONTACT_SLIDE, CONTACT_OPEN
   implicit none
   private
 
   real(wp), parameter :: CONE_RTOL = 1.0e-6_wp !! relative gap of the two largest principal strains
   real(wp), parameter :: CONE_ATOL = 1.0e-12_wp !! absolute gap below which there is no cone axis
+
+  ! Columns of the real work array of microdir_update (md_directions' arguments)
+  integer, parameter :: WA_RULE = 0, WA_Q = 10, WA_DV = 28, WA_Z = 31, WA_ZN = 34, WA_D = 37, &
+                        WA_JAC = 40, WA_JZ = 45, WA_JX = 52, WA_OM = 77, WA_JOM = 78, &
+                        WA_EF = 79, WA_EP = 80, WA_CLO = 81, WA_CHI = 82, WA_RDC = 83, &
+                        WA_FR = 84, WA_DFDC = 85, WA_SG = 86, WA_COLS = 86
 
   public :: microdir_init, microdir_update, microdir_substeps, microdir_fabric
   public :: cone_axis
@@ -86,11 +92,12 @@ contains
 
 
   !> Regime of a stored contact state (for directions not updated in a call).
-  pure integer function stored_regime(mu, z)
-    real(wp), intent(in) :: mu, z(3)
-    if (.not. (z(1) > 0.0_wp)) then
+  pure integer function stored_regime(mu, gn, gt1, gt2)
+    real(wp), intent(in) :: mu             !! tan(phi_g) (-)
+    real(wp), intent(in) :: gn, gt1, gt2   !! state (stress)
+    if (.not. (gn > 0.0_wp)) then
       stored_regime = CONTACT_OPEN
-    else if (sqrt(z(2)**2 + z(3)**2) >= mu*z(1)*(1.0_wp - 1.0e-12_wp)) then
+    else if (sqrt(gt1**2 + gt2**2) >= mu*gn*(1.0_wp - 1.0e-12_wp)) then
       stored_regime = CONTACT_SLIDE
     else
       stored_regime = CONTACT_STICK
@@ -212,6 +219,11 @@ contains
   !> including those of f_k through the axis (first-order perturbation of the eigenvector,
   !> da = sum_j v_j (v_j.dE.a)/(l_1 - l_j)), so DDSDDE is the exact derivative of the update
   !> performed, away from regime switches. Stress: Eq. 2 as sum_k w_k omegar_k sym(g_k (x) n_k).
+  !>
+  !> The work is done by md_directions on per-direction work arrays (one direction a row, one
+  !> quantity a column: loops over the directions that vectorise), on the heap: they hold about
+  !> 90 values a direction (210 KiB at NDIR = 295), and the stack of a host thread stays small
+  !> (two allocations a call, negligible beside the per-direction work of this model).
   pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info)
     type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
@@ -220,70 +232,167 @@ contains
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK (HM_ERR_NO_CONVERGENCE: no memory)
     real(wp), intent(out) :: info(4)         !! 0 (info(4) = 1: the allocation failed)
-
-    type(contact_params) :: cp
-    real(wp) :: n(3, par%ndir), t1(3, par%ndir), t2(3, par%ndir), w(par%ndir)
-    real(wp) :: z(3, par%ndir), om(par%ndir), jom(3, par%ndir)
-    real(wp) :: fr(par%ndir)
-    real(wp) :: dv(3, par%ndir), ef(par%ndir), clo(par%ndir), chi(par%ndir)
-    ! the largest per-direction arrays (51 values a direction, 120 KiB at NDIR = 295) on the
-    ! heap: the stack of a host thread stays small (one allocation is negligible beside the
-    ! per-direction work of this model)
-    real(wp), allocatable :: jz(:, :, :), jx(:, :, :), jomx(:, :), qa(:, :, :)
-    integer :: ierr
-    integer :: reg(par%ndir)
-    logical :: hasx(par%ndir), has
-    real(wp) :: eps(6), axis(3), rm, znew(3), dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
-    real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, sg, f, dfdc, e, a1
-    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t33(3, 3), t36(3, 6), t6(6)
-    real(wp) :: dl(6, 6)
-    integer :: nd, m, j, k, i, ign, it1, it2, iom
+    real(wp), allocatable :: a(:, :)
+    integer, allocatable :: ia(:, :)
+    integer :: nd, ierr
 
     info = 0.0_wp
     sig = 0.0_wp
     ddsdde = 0.0_wp
     nd = par%ndir
-    allocate (jz(3, 3, nd), stat=ierr)
-    if (ierr == 0) allocate (jx(3, 6, nd), stat=ierr)
-    if (ierr == 0) allocate (jomx(6, nd), stat=ierr)
-    if (ierr == 0) allocate (qa(6, 3, nd), stat=ierr)
+    allocate (a(nd, WA_COLS), stat=ierr)
+    if (ierr == 0) allocate (ia(nd, 3), stat=ierr)
     if (ierr /= 0) then
       status = HM_ERR_NO_CONVERGENCE
       info(4) = 1.0_wp
       return
     end if
+    call md_directions(par, deps, statev, sig, ddsdde, nd, a(:, WA_RULE + 1:WA_RULE + 10), &
+                       a(:, WA_Q + 1:WA_Q + 18), a(:, WA_DV + 1:WA_DV + 3), &
+                       a(:, WA_Z + 1:WA_Z + 3), a(:, WA_ZN + 1:WA_ZN + 3), &
+                       a(:, WA_D + 1:WA_D + 3), a(:, WA_JAC + 1:WA_JAC + 5), &
+                       a(:, WA_JZ + 1:WA_JZ + 7), a(:, WA_JX + 1:WA_JX + 18), &
+                       a(:, WA_JX + 19:WA_JX + 24), &
+                       a(:, WA_OM), a(:, WA_JOM), a(:, WA_EF), a(:, WA_EP), a(:, WA_CLO), &
+                       a(:, WA_CHI), a(:, WA_RDC), a(:, WA_FR), a(:, WA_DFDC), a(:, WA_SG), &
+                       ia(:, 1), ia(:, 2), ia(:, 3))
+    status = HM_OK
+  end subroutine microdir_update
+
+  !> The update of microdir_update on its work arrays (one direction a row; every argument
+  !> after nd is work space, in no particular state on entry).
+  pure subroutine md_directions(par, deps, statev, sig, ddsdde, nd, rule, q, dv, z, zn, d, jac, &
+                                jz, jx, jomx, om, jom, ef, ep, clo, chi, rdc, fr, dfdc, sg, reg, regn, &
+                                hasx)
+    type(mdir_params), intent(in) :: par     !! parameters
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
+    real(wp), intent(out) :: sig(6)          !! new stress, compression positive
+    real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
+    integer, intent(in) :: nd                !! number of directions
+    real(wp), intent(out) :: rule(nd, 10)    !! n, t1, t2, w (sphere_rule_columns) (-)
+    real(wp), intent(out) :: q(nd, 18)       !! Voigt rows pn, pt1, pt2: q(k, 6 (a - 1) + i) (-)
+    real(wp), intent(out) :: dv(nd, 3)       !! (n.deps.n, t1.deps.n, t2.deps.n) of the call (-)
+    real(wp), intent(out) :: z(nd, 3)        !! state (gn, gt1, gt2) (stress)
+    real(wp), intent(out) :: zn(nd, 3)       !! state after the contact step (stress)
+    real(wp), intent(out) :: d(nd, 3)        !! increment of the contact step (-)
+    real(wp), intent(out) :: jac(nd, 5)      !! Jacobians of the contact step (contact_steps)
+    real(wp), intent(out) :: jz(nd, 7)       !! d z / d dv: (j11, j21, j31, j22, j32, j23, j33)
+                                             !! (j12 = j13 = 0: gn depends on dv_n only) (stress)
+    real(wp), intent(out) :: jx(3, 6, nd)    !! d z / d deps through the cone fraction, where
+                                             !! hasx (one direction after the other) (stress)
+    real(wp), intent(out) :: jomx(6, nd)     !! d omegar / d deps likewise (-)
+    real(wp), intent(out) :: om(nd)          !! relative density omegar (-)
+    real(wp), intent(out) :: jom(nd)         !! d omegar / d dv_n (d / d dv_t = 0) (-)
+    real(wp), intent(out) :: ef(nd)          !! exp(LAMBDA dv_n / NSUB) (-)
+    real(wp), intent(out) :: ep(nd)          !! the same for the fraction outside the cone (-)
+    real(wp), intent(out) :: clo(nd), chi(nd)  !! ramp limits of cone_fraction (-)
+    real(wp), intent(out) :: rdc(nd)         !! 1/(chi - clo) (0 when the ramp is empty) (-)
+    real(wp), intent(out) :: fr(nd)          !! fraction in the cone (-)
+    real(wp), intent(out) :: dfdc(nd)        !! its derivative by |n.a| (-)
+    real(wp), intent(out) :: sg(nd)          !! sign of n.a (-)
+    integer, intent(out) :: reg(nd)          !! regime (CONTACT_*)
+    integer, intent(out) :: regn(nd)         !! regime after the contact step
+    integer, intent(out) :: hasx(nd)         !! 1 where jx is set
+
+    type(contact_params) :: cp
+    logical :: has, anyx
+    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3), qk(6, 3)
+    real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
+    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
+    real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
+    integer :: m, j, k, i, ign, it1, it2, iom
+
     cp = contact_constants(par)
-    call sphere_rule(nd, n, t1, t2, w)
+    en = cp%en
+    et = cp%et
+    call sphere_rule_columns(nd, rule)
     m = microdir_substeps(par, deps)
     rm = 1.0_wp/real(m, wp)
     ign = mdir_block_start(MDB_GN, nd) - 1
     it1 = mdir_block_start(MDB_GT1, nd) - 1
     it2 = mdir_block_start(MDB_GT2, nd) - 1
     iom = mdir_block_start(MDB_OMEGA, nd) - 1
-    if (par%theta_e > 0.0_wp) call cone_limits(par%theta_e, w, clo, chi)
 
+    ! Voigt rows (voigt_rows), Eq. 4, the stored state
+    !GCC$ ivdep
     do k = 1, nd
-      call voigt_rows(n(:, k), t1(:, k), t2(:, k), qa(:, :, k))
-      dv(:, k) = matmul(deps, qa(:, :, k))          ! Eq. 4: (n.deps.n, t1.deps.n, t2.deps.n)
-      z(:, k) = [statev(ign + k), statev(it1 + k), statev(it2 + k)]
+      nx = rule(k, 1)
+      ny = rule(k, 2)
+      nz = rule(k, 3)
+      tx = rule(k, 4)
+      ty = rule(k, 5)
+      tz = rule(k, 6)
+      bx = rule(k, 7)
+      by = rule(k, 8)
+      bz = rule(k, 9)
+      q(k, 1) = nx*nx
+      q(k, 2) = ny*ny
+      q(k, 3) = nz*nz
+      q(k, 4) = nx*ny
+      q(k, 5) = nx*nz
+      q(k, 6) = ny*nz
+      q(k, 7) = tx*nx
+      q(k, 8) = ty*ny
+      q(k, 9) = tz*nz
+      q(k, 10) = 0.5_wp*(tx*ny + ty*nx)
+      q(k, 11) = 0.5_wp*(tx*nz + tz*nx)
+      q(k, 12) = 0.5_wp*(ty*nz + tz*ny)
+      q(k, 13) = bx*nx
+      q(k, 14) = by*ny
+      q(k, 15) = bz*nz
+      q(k, 16) = 0.5_wp*(bx*ny + by*nx)
+      q(k, 17) = 0.5_wp*(bx*nz + bz*nx)
+      q(k, 18) = 0.5_wp*(by*nz + bz*ny)
+    end do
+    do j = 1, 3
+      !GCC$ ivdep
+      do k = 1, nd
+        t = 0.0_wp        ! (the sums of matmul(deps, Q), in the same order)
+        do i = 1, 6
+          t = t + deps(i)*q(k, 6*(j - 1) + i)
+        end do
+        dv(k, j) = t
+      end do
+    end do
+    !GCC$ ivdep
+    do k = 1, nd
+      z(k, 1) = statev(ign + k)
+      z(k, 2) = statev(it1 + k)
+      z(k, 3) = statev(it2 + k)
       om(k) = statev(iom + k)
-      ef(k) = exp(par%lambda*dv(1, k)*rm)
-      reg(k) = stored_regime(par%mu, z(:, k))
+      reg(k) = stored_regime(par%mu, z(k, 1), z(k, 2), z(k, 3))
+      hasx(k) = 0
+      jom(k) = 0.0_wp
+      fr(k) = 0.0_wp
+      dfdc(k) = 0.0_wp
     end do
     jz = 0.0_wp
-    jom = 0.0_wp
-    jx = 0.0_wp
-    jomx = 0.0_wp
-    hasx = .false.
-    fr = 0.0_wp
+    if (par%lambda == 0.0_wp) then
+      ef = 1.0_wp                    ! exp(0) (no fabric change)
+    else
+      ! (the scalar exp of the C library: gfortran would call its vector variant here, whose
+      ! last bits differ)
+      !GCC$ novector
+      do k = 1, nd
+        ef(k) = exp(par%lambda*dv(k, 1)*rm)
+      end do
+    end if
+    if (par%theta_e > 0.0_wp) then
+      call cone_limits(par%theta_e, rule(:, 10), clo, chi)
+      do k = 1, nd
+        rdc(k) = 0.0_wp
+        if (chi(k) > clo(k)) rdc(k) = 1.0_wp/(chi(k) - clo(k))
+      end do
+    end if
     axis = statev(MDS_AXIS:MDS_AXIS + 2)
     has = statev(MDS_HAS_CONE) == 1.0_wp
     if (par%theta_e <= 0.0_wp) has = .false.
+    anyx = .false.
 
     av = 0.0_wp      ! set with the cone axis; zero keeps the compiler's flow analysis quiet
     v = 0.0_wp
     do j = 1, m
-      fr = 0.0_wp
       if (par%theta_e > 0.0_wp) then
         eps = statev(MDS_EPS:MDS_EPS + 5) + real(j, wp)*rm*deps
         call sym_eigen(strain_tensor(eps), lam, v)
@@ -298,48 +407,145 @@ contains
           axis = 0.0_wp
         end if
       end if
-      do k = 1, nd
-        f = 0.0_wp
-        dfdc = 0.0_wp
-        if (has) then
-          c = dot_product(n(:, k), axis)
-          sg = sign(1.0_wp, c)
-          call cone_fraction(abs(c), clo(k), chi(k), f, dfdc)
-        end if
-        fr(k) = f
-        if (f >= 1.0_wp) cycle                       ! extinct: no increment of force or density
-        call contact_step(cp, z(:, k), dv(:, k)*((1.0_wp - f)*rm), znew, reg(k), dzdz, dzdv)
-        z(:, k) = znew
-        e = ef(k)
-        if (f > 0.0_wp) e = exp(par%lambda*dv(1, k)*rm*(1.0_wp - f))
-        ! (products into local arrays first: a product of parts of the allocatable arrays
-        ! would be a temporary on the heap)
-        if (hasx(k)) then
-          t36 = matmul(dzdz, jx(:, :, k))
-          jx(:, :, k) = t36
-          jomx(:, k) = e*jomx(:, k)
-        end if
-        if (dfdc > 0.0_wp) then
-          ! df/d deps through the axis: dc = sg n.da, da = v2 (av1 . deps) + v3 (av2 . deps)
-          gf = (dfdc*sg)*(dot_product(n(:, k), v(:, 2))*av(:, 1) + &
-                          dot_product(n(:, k), v(:, 3))*av(:, 2))
-          do i = 1, 6
-            dvx(:, i) = -rm*dv(:, k)*gf(i)
+      if (has) then
+        ! the part of each cell in the cone (cone_fraction), the increment outside it
+        !GCC$ ivdep
+        do k = 1, nd
+          c = 0.0_wp       ! (dot_product(n, axis), in the same order)
+          c = c + rule(k, 1)*axis(1)
+          c = c + rule(k, 2)*axis(2)
+          c = c + rule(k, 3)*axis(3)
+          sg(k) = sign(1.0_wp, c)
+          ac = abs(c)
+          ! cone_fraction by factors 0 and 1 (no branch): below the ramp, on it, above it
+          flo = 0.5_wp + sign(0.5_wp, (clo(k) - ac) + 0.0_wp)   ! (+ 0: never -0)
+          fhi = (1.0_wp - flo)*(0.5_wp + sign(0.5_wp, ac - chi(k)))
+          fon = 1.0_wp - flo - fhi
+          df = fon*rdc(k)
+          f = fon*((ac - clo(k))*rdc(k)) + fhi
+          fr(k) = f
+          dfdc(k) = df
+          a1 = (1.0_wp - f)*rm
+          d(k, 1) = dv(k, 1)*a1
+          d(k, 2) = dv(k, 2)*a1
+          d(k, 3) = dv(k, 3)*a1
+        end do
+        ! the density factor of each direction (the exp of the fraction outside the cone
+        ! where the cell straddles its boundary)
+        ep = ef
+        if (par%lambda /= 0.0_wp) then
+          do k = 1, nd
+            if (fr(k) > 0.0_wp .and. fr(k) < 1.0_wp) &
+              ep(k) = exp(par%lambda*dv(k, 1)*rm*(1.0_wp - fr(k)))
           end do
-          t36 = matmul(dzdv, dvx)
-          jx(:, :, k) = jx(:, :, k) + t36
-          hasx(k) = .true.
         end if
-        a1 = (1.0_wp - f)*rm
-        t33 = matmul(dzdz, jz(:, :, k))
-        jz(:, :, k) = t33 + a1*dzdv
-        om(k) = om(k)*e
-        jom(:, k) = e*jom(:, k)
-        jom(1, k) = jom(1, k) + par%lambda*a1*om(k)
-        if (dfdc > 0.0_wp) jomx(:, k) = jomx(:, k) - (par%lambda*rm*dv(1, k)*om(k))*gf
+      else
+        fr = 0.0_wp
+        dfdc = 0.0_wp
+        d = dv*rm
+        ep = ef
+      end if
+
+      call contact_steps(cp, nd, z, d, zn, regn, jac)
+
+      ! the new state and its sensitivities where the direction is not extinct (fr < 1; by
+      ! factors 0 and 1, exact, so that the loop has no branch):
+      ! jz <- (d zn / d z) jz + a1 (d zn / d dv), written out with the zeros of both (the
+      ! sums of matmul in the same order)
+      !GCC$ ivdep
+      do k = 1, nd
+        fl = 0.5_wp - sign(0.5_wp, fr(k) - 1.0_wp)     ! 1: not extinct (fr < 1)
+        fd = 1.0_wp - fl
+        a1 = (1.0_wp - fr(k))*rm
+        e = ep(k)
+        t = 0.0_wp
+        t = t + jac(k, 1)*jz(k, 1)
+        t = t + jac(k, 3)*jz(k, 2)
+        t = t + jac(k, 4)*jz(k, 3)
+        dvk = t + a1*(jac(k, 1)*en)
+        t = 0.0_wp
+        t = t + jac(k, 2)*jz(k, 1)
+        t = t + jac(k, 4)*jz(k, 2)
+        t = t + jac(k, 5)*jz(k, 3)
+        t = t + a1*(jac(k, 2)*en)
+        jz(k, 1) = fl*(jz(k, 1) + a1*en) + fd*jz(k, 1)
+        jz(k, 2) = fl*dvk + fd*jz(k, 2)
+        jz(k, 3) = fl*t + fd*jz(k, 3)
+        t = 0.0_wp
+        t = t + jac(k, 3)*jz(k, 4)
+        t = t + jac(k, 4)*jz(k, 5)
+        dvk = t + a1*(et*jac(k, 3))
+        t = 0.0_wp
+        t = t + jac(k, 4)*jz(k, 4)
+        t = t + jac(k, 5)*jz(k, 5)
+        t = t + a1*(et*jac(k, 4))
+        jz(k, 4) = fl*dvk + fd*jz(k, 4)
+        jz(k, 5) = fl*t + fd*jz(k, 5)
+        t = 0.0_wp
+        t = t + jac(k, 3)*jz(k, 6)
+        t = t + jac(k, 4)*jz(k, 7)
+        dvk = t + a1*(et*jac(k, 4))
+        t = 0.0_wp
+        t = t + jac(k, 4)*jz(k, 6)
+        t = t + jac(k, 5)*jz(k, 7)
+        t = t + a1*(et*jac(k, 5))
+        jz(k, 6) = fl*dvk + fd*jz(k, 6)
+        jz(k, 7) = fl*t + fd*jz(k, 7)
+        omk = om(k)*e
+        t = e*jom(k)
+        t = t + par%lambda*a1*omk
+        jom(k) = fl*t + fd*jom(k)
+        om(k) = fl*omk + fd*om(k)
+        z(k, 1) = fl*zn(k, 1) + fd*z(k, 1)
+        z(k, 2) = fl*zn(k, 2) + fd*z(k, 2)
+        z(k, 3) = fl*zn(k, 3) + fd*z(k, 3)
+        reg(k) = int(fl)*regn(k) + int(fd)*reg(k)
       end do
+
+      ! sensitivities through the cone fraction (directions whose cell straddles the cone
+      ! boundary now or did earlier in the call: few, one at a time)
+      if (has .or. anyx) then
+        do k = 1, nd
+          if (.not. (fr(k) < 1.0_wp .and. (hasx(k) /= 0 .or. dfdc(k) > 0.0_wp))) cycle
+          dzdz = 0.0_wp
+          dzdz(1, 1) = 1.0_wp
+          dzdz(2, 1) = jac(k, 1)
+          dzdz(3, 1) = jac(k, 2)
+          dzdz(2, 2) = jac(k, 3)
+          dzdz(2, 3) = jac(k, 4)
+          dzdz(3, 2) = jac(k, 4)
+          dzdz(3, 3) = jac(k, 5)
+          dzdv = 0.0_wp
+          dzdv(1, 1) = en
+          dzdv(2:3, 1) = dzdz(2:3, 1)*en
+          dzdv(2:3, 2:3) = et*dzdz(2:3, 2:3)
+          e = ep(k)
+          if (hasx(k) /= 0) then
+            t36 = matmul(dzdz, jx(:, :, k))
+            jx(:, :, k) = t36
+            jomx(:, k) = e*jomx(:, k)
+          else
+            jx(:, :, k) = 0.0_wp
+            jomx(:, k) = 0.0_wp
+          end if
+          if (dfdc(k) > 0.0_wp) then
+            ! df/d deps through the axis: dc = sg n.da, da = v2 (av1 . deps) + v3 (av2 . deps)
+            gf = (dfdc(k)*sg(k))*(dot_product(rule(k, 1:3), v(:, 2))*av(:, 1) + &
+                                  dot_product(rule(k, 1:3), v(:, 3))*av(:, 2))
+            do i = 1, 6
+              dvx(:, i) = -rm*dv(k, :)*gf(i)
+            end do
+            t36 = matmul(dzdv, dvx)
+            jx(:, :, k) = jx(:, :, k) + t36
+            hasx(k) = 1
+            anyx = .true.
+            jomx(:, k) = jomx(:, k) - (par%lambda*rm*dv(k, 1)*om(k))*gf
+          end if
+        end do
+      end if
     end do
 
+    ! Eq. 2 and its derivative, direction by direction in the order of the rule
     sig = 0.0_wp
     dl = 0.0_wp
     nslide = 0.0_wp
@@ -347,58 +553,67 @@ contains
     ncone = 0.0_wp
     ncont = 0.0_wp
     do k = 1, nd
-      wk = w(k)
-      gp = z(:, k)
-      if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
-      ! products with the Voigt rows Q = qa(:, :, k) written out in the order of the sums of
-      ! matmul (the same numbers, without the temporary matmul makes for a part of an
-      ! allocatable array, and with constant sizes the compiler unrolls)
-      t6 = qa(:, 1, k)*gp(1)
-      t6 = t6 + qa(:, 2, k)*gp(2)
-      t6 = t6 + qa(:, 3, k)*gp(3)
-      sig = sig + (wk*om(k))*t6
-      ! d(omegar g+)/d dv = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (gt = 0 when open)
-      mm = om(k)*jz(:, :, k)
-      if (.not. (z(1, k) > 0.0_wp)) mm(1, :) = 0.0_wp
+      wk = rule(k, 10)
+      omk = om(k)
       do i = 1, 3
-        mm(:, i) = mm(:, i) + gp*jom(i, k)
+        qk(:, i) = q(k, 6*i - 5:6*i)
       end do
+      gp = z(k, :)
+      if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
+      t6 = qk(:, 1)*gp(1)
+      t6 = t6 + qk(:, 2)*gp(2)
+      t6 = t6 + qk(:, 3)*gp(3)
+      sig = sig + (wk*omk)*t6
+      ! d(omegar g+)/d dv = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (gt = 0 when open)
+      mm(1, 1) = omk*jz(k, 1)
+      mm(2, 1) = omk*jz(k, 2)
+      mm(3, 1) = omk*jz(k, 3)
+      mm(1, 2) = 0.0_wp
+      mm(2, 2) = omk*jz(k, 4)
+      mm(3, 2) = omk*jz(k, 5)
+      mm(1, 3) = 0.0_wp
+      mm(2, 3) = omk*jz(k, 6)
+      mm(3, 3) = omk*jz(k, 7)
+      if (.not. (z(k, 1) > 0.0_wp)) mm(1, :) = 0.0_wp
+      mm(:, 1) = mm(:, 1) + gp*jom(k)
       ! qm = w Q mm, then dl + qm Q^T
       do j = 1, 3
-        t6 = qa(:, 1, k)*mm(1, j)
-        t6 = t6 + qa(:, 2, k)*mm(2, j)
-        t6 = t6 + qa(:, 3, k)*mm(3, j)
+        t6 = qk(:, 1)*mm(1, j)
+        t6 = t6 + qk(:, 2)*mm(2, j)
+        t6 = t6 + qk(:, 3)*mm(3, j)
         qm(:, j) = wk*t6
       end do
       do j = 1, 6
-        t6 = qm(:, 1)*qa(j, 1, k)
-        t6 = t6 + qm(:, 2)*qa(j, 2, k)
-        t6 = t6 + qm(:, 3)*qa(j, 3, k)
+        t6 = qm(:, 1)*qk(j, 1)
+        t6 = t6 + qm(:, 2)*qk(j, 2)
+        t6 = t6 + qm(:, 3)*qk(j, 3)
         dl(:, j) = dl(:, j) + t6
       end do
-      if (hasx(k)) then
-        mmx = om(k)*jx(:, :, k)
-        if (.not. (z(1, k) > 0.0_wp)) mmx(1, :) = 0.0_wp
+      if (hasx(k) /= 0) then
+        mmx = omk*jx(:, :, k)
+        if (.not. (z(k, 1) > 0.0_wp)) mmx(1, :) = 0.0_wp
         do i = 1, 6
           mmx(:, i) = mmx(:, i) + gp*jomx(i, k)
         end do
         do j = 1, 6
-          t6 = qa(:, 1, k)*mmx(1, j)
-          t6 = t6 + qa(:, 2, k)*mmx(2, j)
-          t6 = t6 + qa(:, 3, k)*mmx(3, j)
+          t6 = qk(:, 1)*mmx(1, j)
+          t6 = t6 + qk(:, 2)*mmx(2, j)
+          t6 = t6 + qk(:, 3)*mmx(3, j)
           dl(:, j) = dl(:, j) + wk*t6
         end do
       end if
-      ncont = ncont + wk*om(k)
+      ncont = ncont + wk*omk
       ncone = ncone + wk*fr(k)
       if (reg(k) == CONTACT_OPEN) then
         nopen = nopen + wk
       else if (reg(k) == CONTACT_SLIDE) then
         nslide = nslide + wk
       end if
-      statev(ign + k) = z(1, k)
-      statev(it1 + k) = z(2, k)
-      statev(it2 + k) = z(3, k)
+    end do
+    do k = 1, nd
+      statev(ign + k) = z(k, 1)
+      statev(it1 + k) = z(k, 2)
+      statev(it2 + k) = z(k, 3)
       statev(iom + k) = om(k)
     end do
 
@@ -411,8 +626,7 @@ contains
     statev(MDS_EPS:MDS_EPS + 5) = statev(MDS_EPS:MDS_EPS + 5) + deps
     statev(MDS_AXIS:MDS_AXIS + 2) = axis
     statev(MDS_HAS_CONE) = merge(1.0_wp, 0.0_wp, has)
-    status = HM_OK
-  end subroutine microdir_update
+  end subroutine md_directions
 
   !> Per-direction state: directions, weights, force vectors g = gn+ n + gt1 t1 + gt2 t2
   !> (stress units), signed normal force (negative: gap), relative density, regime, and the
@@ -441,7 +655,7 @@ contains
            statev(mdir_block_start(MDB_GT2, nd) + k - 1)]
       gn(k) = z(1)
       omega(k) = statev(mdir_block_start(MDB_OMEGA, nd) + k - 1)
-      regime(k) = stored_regime(par%mu, z)
+      regime(k) = stored_regime(par%mu, z(1), z(2), z(3))
       if (z(1) > 0.0_wp) then
         g(:, k) = z(1)*nn(:, k) + z(2)*t1(:, k) + z(3)*t2(:, k)
       else
