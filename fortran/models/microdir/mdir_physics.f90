@@ -271,7 +271,7 @@ contains
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(in) :: nd                !! number of directions
     real(wp), intent(out) :: rule(nd, 10)    !! n, t1, t2, w (sphere_rule_columns) (-)
-    real(wp), intent(out) :: q(nd, 18)       !! Voigt rows pn, pt1, pt2: q(k, 6 (a - 1) + i) (-)
+    real(wp), intent(out) :: q(6, 3, nd)     !! Voigt rows (pn, pt1, pt2) of each direction (-)
     real(wp), intent(out) :: dv(nd, 3)       !! (n.deps.n, t1.deps.n, t2.deps.n) of the call (-)
     real(wp), intent(out) :: z(nd, 3)        !! state (gn, gt1, gt2) (stress)
     real(wp), intent(out) :: zn(nd, 3)       !! state after the contact step (stress)
@@ -297,7 +297,7 @@ contains
 
     type(contact_params) :: cp
     logical :: has, anyx
-    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3), qk(6, 3)
+    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
     real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
     real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
     real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
@@ -326,31 +326,31 @@ contains
       bx = rule(k, 7)
       by = rule(k, 8)
       bz = rule(k, 9)
-      q(k, 1) = nx*nx
-      q(k, 2) = ny*ny
-      q(k, 3) = nz*nz
-      q(k, 4) = nx*ny
-      q(k, 5) = nx*nz
-      q(k, 6) = ny*nz
-      q(k, 7) = tx*nx
-      q(k, 8) = ty*ny
-      q(k, 9) = tz*nz
-      q(k, 10) = 0.5_wp*(tx*ny + ty*nx)
-      q(k, 11) = 0.5_wp*(tx*nz + tz*nx)
-      q(k, 12) = 0.5_wp*(ty*nz + tz*ny)
-      q(k, 13) = bx*nx
-      q(k, 14) = by*ny
-      q(k, 15) = bz*nz
-      q(k, 16) = 0.5_wp*(bx*ny + by*nx)
-      q(k, 17) = 0.5_wp*(bx*nz + bz*nx)
-      q(k, 18) = 0.5_wp*(by*nz + bz*ny)
+      q(1, 1, k) = nx*nx
+      q(2, 1, k) = ny*ny
+      q(3, 1, k) = nz*nz
+      q(4, 1, k) = nx*ny
+      q(5, 1, k) = nx*nz
+      q(6, 1, k) = ny*nz
+      q(1, 2, k) = tx*nx
+      q(2, 2, k) = ty*ny
+      q(3, 2, k) = tz*nz
+      q(4, 2, k) = 0.5_wp*(tx*ny + ty*nx)
+      q(5, 2, k) = 0.5_wp*(tx*nz + tz*nx)
+      q(6, 2, k) = 0.5_wp*(ty*nz + tz*ny)
+      q(1, 3, k) = bx*nx
+      q(2, 3, k) = by*ny
+      q(3, 3, k) = bz*nz
+      q(4, 3, k) = 0.5_wp*(bx*ny + by*nx)
+      q(5, 3, k) = 0.5_wp*(bx*nz + bz*nx)
+      q(6, 3, k) = 0.5_wp*(by*nz + bz*ny)
     end do
     do j = 1, 3
       !GCC$ ivdep
       do k = 1, nd
         t = 0.0_wp        ! (the sums of matmul(deps, Q), in the same order)
         do i = 1, 6
-          t = t + deps(i)*q(k, 6*(j - 1) + i)
+          t = t + deps(i)*q(i, j, k)
         end do
         dv(k, j) = t
       end do
@@ -555,14 +555,11 @@ contains
     do k = 1, nd
       wk = rule(k, 10)
       omk = om(k)
-      do i = 1, 3
-        qk(:, i) = q(k, 6*i - 5:6*i)
-      end do
       gp = z(k, :)
       if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
-      t6 = qk(:, 1)*gp(1)
-      t6 = t6 + qk(:, 2)*gp(2)
-      t6 = t6 + qk(:, 3)*gp(3)
+      t6 = q(:, 1, k)*gp(1)
+      t6 = t6 + q(:, 2, k)*gp(2)
+      t6 = t6 + q(:, 3, k)*gp(3)
       sig = sig + (wk*omk)*t6
       ! d(omegar g+)/d dv = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (gt = 0 when open)
       mm(1, 1) = omk*jz(k, 1)
@@ -578,15 +575,15 @@ contains
       mm(:, 1) = mm(:, 1) + gp*jom(k)
       ! qm = w Q mm, then dl + qm Q^T
       do j = 1, 3
-        t6 = qk(:, 1)*mm(1, j)
-        t6 = t6 + qk(:, 2)*mm(2, j)
-        t6 = t6 + qk(:, 3)*mm(3, j)
+        t6 = q(:, 1, k)*mm(1, j)
+        t6 = t6 + q(:, 2, k)*mm(2, j)
+        t6 = t6 + q(:, 3, k)*mm(3, j)
         qm(:, j) = wk*t6
       end do
       do j = 1, 6
-        t6 = qm(:, 1)*qk(j, 1)
-        t6 = t6 + qm(:, 2)*qk(j, 2)
-        t6 = t6 + qm(:, 3)*qk(j, 3)
+        t6 = qm(:, 1)*q(j, 1, k)
+        t6 = t6 + qm(:, 2)*q(j, 2, k)
+        t6 = t6 + qm(:, 3)*q(j, 3, k)
         dl(:, j) = dl(:, j) + t6
       end do
       if (hasx(k) /= 0) then
@@ -596,9 +593,9 @@ contains
           mmx(:, i) = mmx(:, i) + gp*jomx(i, k)
         end do
         do j = 1, 6
-          t6 = qk(:, 1)*mmx(1, j)
-          t6 = t6 + qk(:, 2)*mmx(2, j)
-          t6 = t6 + qk(:, 3)*mmx(3, j)
+          t6 = q(:, 1, k)*mmx(1, j)
+          t6 = t6 + q(:, 2, k)*mmx(2, j)
+          t6 = t6 + q(:, 3, k)*mmx(3, j)
           dl(:, j) = dl(:, j) + wk*t6
         end do
       end if
