@@ -50,6 +50,7 @@ module mdir_physics
   real(wp), parameter :: CONE_ATOL = 1.0e-12_wp !! absolute gap below which there is no cone axis
 
   ! Columns of the real work array of microdir_update (md_directions' arguments)
+  integer, parameter :: NL = 4   !! lanes of the Love sums (md_directions; every rule has more)
   integer, parameter :: WA_RULE = 0, WA_Q = 10, WA_DV = 28, WA_Z = 31, WA_ZN = 34, WA_D = 37, &
                         WA_JAC = 40, WA_JZ = 45, WA_JX = 52, WA_OM = 77, WA_JOM = 78, &
                         WA_EF = 79, WA_EP = 80, WA_CLO = 81, WA_CHI = 82, WA_RDC = 83, &
@@ -271,7 +272,7 @@ contains
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(in) :: nd                !! number of directions
     real(wp), intent(out) :: rule(nd, 10)    !! n, t1, t2, w (sphere_rule_columns) (-)
-    real(wp), intent(out) :: q(6, 3, nd)     !! Voigt rows (pn, pt1, pt2) of each direction (-)
+    real(wp), intent(out) :: q(nd, 18)       !! Voigt rows pn, pt1, pt2: q(k, 6 (a - 1) + i) (-)
     real(wp), intent(out) :: dv(nd, 3)       !! (n.deps.n, t1.deps.n, t2.deps.n) of the call (-)
     real(wp), intent(out) :: z(nd, 3)        !! state (gn, gt1, gt2) (stress)
     real(wp), intent(out) :: zn(nd, 3)       !! state after the contact step (stress)
@@ -301,7 +302,9 @@ contains
     real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
     real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
     real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
-    integer :: m, j, k, i, ign, it1, it2, iom
+    real(wp) :: sacc(NL, 6), dacc(NL, 36), fw(NL)
+    real(wp) :: fo, g1, g2, g3, m11, m21, m31, m22, m32, m23, m33, c1, c2, c3
+    integer :: m, j, k, i, ign, it1, it2, iom, kk, l, lo
 
     cp = contact_constants(par)
     en = cp%en
@@ -326,31 +329,31 @@ contains
       bx = rule(k, 7)
       by = rule(k, 8)
       bz = rule(k, 9)
-      q(1, 1, k) = nx*nx
-      q(2, 1, k) = ny*ny
-      q(3, 1, k) = nz*nz
-      q(4, 1, k) = nx*ny
-      q(5, 1, k) = nx*nz
-      q(6, 1, k) = ny*nz
-      q(1, 2, k) = tx*nx
-      q(2, 2, k) = ty*ny
-      q(3, 2, k) = tz*nz
-      q(4, 2, k) = 0.5_wp*(tx*ny + ty*nx)
-      q(5, 2, k) = 0.5_wp*(tx*nz + tz*nx)
-      q(6, 2, k) = 0.5_wp*(ty*nz + tz*ny)
-      q(1, 3, k) = bx*nx
-      q(2, 3, k) = by*ny
-      q(3, 3, k) = bz*nz
-      q(4, 3, k) = 0.5_wp*(bx*ny + by*nx)
-      q(5, 3, k) = 0.5_wp*(bx*nz + bz*nx)
-      q(6, 3, k) = 0.5_wp*(by*nz + bz*ny)
+      q(k, 1) = nx*nx
+      q(k, 2) = ny*ny
+      q(k, 3) = nz*nz
+      q(k, 4) = nx*ny
+      q(k, 5) = nx*nz
+      q(k, 6) = ny*nz
+      q(k, 7) = tx*nx
+      q(k, 8) = ty*ny
+      q(k, 9) = tz*nz
+      q(k, 10) = 0.5_wp*(tx*ny + ty*nx)
+      q(k, 11) = 0.5_wp*(tx*nz + tz*nx)
+      q(k, 12) = 0.5_wp*(ty*nz + tz*ny)
+      q(k, 13) = bx*nx
+      q(k, 14) = by*ny
+      q(k, 15) = bz*nz
+      q(k, 16) = 0.5_wp*(bx*ny + by*nx)
+      q(k, 17) = 0.5_wp*(bx*nz + bz*nx)
+      q(k, 18) = 0.5_wp*(by*nz + bz*ny)
     end do
     do j = 1, 3
       !GCC$ ivdep
       do k = 1, nd
         t = 0.0_wp        ! (the sums of matmul(deps, Q), in the same order)
         do i = 1, 6
-          t = t + deps(i)*q(i, j, k)
+          t = t + deps(i)*q(k, 6*(j - 1) + i)
         end do
         dv(k, j) = t
       end do
@@ -545,61 +548,89 @@ contains
       end if
     end do
 
-    ! Eq. 2 and its derivative, direction by direction in the order of the rule
-    sig = 0.0_wp
-    dl = 0.0_wp
+    ! Eq. 2 and its derivative: sums over the directions in NL lanes (lane l takes every NL-th
+    ! direction; the lanes are added at the end), so that the loop over the directions
+    ! vectorises. Direction k adds w omegar sym(g+ (x) n) and w Q M Q^T, M = d(omegar g+)/d dv
+    ! = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (g+ = 0 and gt = 0 when open), by
+    ! factors 0 and 1 (no branch).
+    sacc = 0.0_wp
+    dacc = 0.0_wp
+    do lo = 0, nd - 1, NL
+      kk = min(lo, nd - NL)      ! the last block ends at nd; its lanes up to lo count nothing
+      do l = 1, NL
+        fw(l) = merge(1.0_wp, 0.0_wp, kk + l > lo)
+      end do
+      !GCC$ ivdep
+      do l = 1, NL
+        k = kk + l
+        wk = fw(l)*rule(k, 10)
+        omk = om(k)
+        fo = 0.5_wp - sign(0.5_wp, -z(k, 1))      ! 1: closed (gn > 0, or gn = +0: no force)
+        g1 = fo*z(k, 1)
+        g2 = fo*z(k, 2)
+        g3 = fo*z(k, 3)
+        m11 = fo*(omk*jz(k, 1)) + g1*jom(k)
+        m21 = omk*jz(k, 2) + g2*jom(k)
+        m31 = omk*jz(k, 3) + g3*jom(k)
+        m22 = omk*jz(k, 4)
+        m32 = omk*jz(k, 5)
+        m23 = omk*jz(k, 6)
+        m33 = omk*jz(k, 7)
+        !GCC$ unroll 6
+        do i = 1, 6
+          t = q(k, i)*g1 + q(k, 6 + i)*g2 + q(k, 12 + i)*g3
+          sacc(l, i) = sacc(l, i) + (wk*omk)*t
+        end do
+        !GCC$ unroll 6
+        do i = 1, 6
+          ! row i of w Q M
+          c1 = wk*(q(k, i)*m11 + q(k, 6 + i)*m21 + q(k, 12 + i)*m31)
+          c2 = wk*(q(k, 6 + i)*m22 + q(k, 12 + i)*m32)
+          c3 = wk*(q(k, 6 + i)*m23 + q(k, 12 + i)*m33)
+          !GCC$ unroll 6
+          do j = 1, 6
+            dacc(l, i + 6*(j - 1)) = dacc(l, i + 6*(j - 1)) + (c1*q(k, j) + c2*q(k, 6 + j) &
+                                                                + c3*q(k, 12 + j))
+          end do
+        end do
+      end do
+    end do
+    do i = 1, 6
+      sig(i) = sum(sacc(:, i))
+    end do
+    do j = 1, 6
+      do i = 1, 6
+        dl(i, j) = sum(dacc(:, i + 6*(j - 1)))
+      end do
+    end do
+    ! the derivatives through the cone fraction (few directions)
+    if (anyx) then
+      do k = 1, nd
+        if (hasx(k) == 0) cycle
+        wk = rule(k, 10)
+        gp = z(k, :)
+        if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
+        mmx = om(k)*jx(:, :, k)
+        if (.not. (z(k, 1) > 0.0_wp)) mmx(1, :) = 0.0_wp
+        do i = 1, 6
+          mmx(:, i) = mmx(:, i) + gp*jomx(i, k)
+        end do
+        do j = 1, 6
+          t6 = q(k, 1:6)*mmx(1, j)
+          t6 = t6 + q(k, 7:12)*mmx(2, j)
+          t6 = t6 + q(k, 13:18)*mmx(3, j)
+          dl(:, j) = dl(:, j) + wk*t6
+        end do
+      end do
+    end if
+    ! the fractions of the state, direction by direction in the order of the rule
     nslide = 0.0_wp
     nopen = 0.0_wp
     ncone = 0.0_wp
     ncont = 0.0_wp
     do k = 1, nd
       wk = rule(k, 10)
-      omk = om(k)
-      gp = z(k, :)
-      if (.not. (gp(1) > 0.0_wp)) gp = 0.0_wp
-      t6 = q(:, 1, k)*gp(1)
-      t6 = t6 + q(:, 2, k)*gp(2)
-      t6 = t6 + q(:, 3, k)*gp(3)
-      sig = sig + (wk*omk)*t6
-      ! d(omegar g+)/d dv = omegar D jz + g+ (x) jom, D = diag(H(gn), 1, 1) (gt = 0 when open)
-      mm(1, 1) = omk*jz(k, 1)
-      mm(2, 1) = omk*jz(k, 2)
-      mm(3, 1) = omk*jz(k, 3)
-      mm(1, 2) = 0.0_wp
-      mm(2, 2) = omk*jz(k, 4)
-      mm(3, 2) = omk*jz(k, 5)
-      mm(1, 3) = 0.0_wp
-      mm(2, 3) = omk*jz(k, 6)
-      mm(3, 3) = omk*jz(k, 7)
-      if (.not. (z(k, 1) > 0.0_wp)) mm(1, :) = 0.0_wp
-      mm(:, 1) = mm(:, 1) + gp*jom(k)
-      ! qm = w Q mm, then dl + qm Q^T
-      do j = 1, 3
-        t6 = q(:, 1, k)*mm(1, j)
-        t6 = t6 + q(:, 2, k)*mm(2, j)
-        t6 = t6 + q(:, 3, k)*mm(3, j)
-        qm(:, j) = wk*t6
-      end do
-      do j = 1, 6
-        t6 = qm(:, 1)*q(j, 1, k)
-        t6 = t6 + qm(:, 2)*q(j, 2, k)
-        t6 = t6 + qm(:, 3)*q(j, 3, k)
-        dl(:, j) = dl(:, j) + t6
-      end do
-      if (hasx(k) /= 0) then
-        mmx = omk*jx(:, :, k)
-        if (.not. (z(k, 1) > 0.0_wp)) mmx(1, :) = 0.0_wp
-        do i = 1, 6
-          mmx(:, i) = mmx(:, i) + gp*jomx(i, k)
-        end do
-        do j = 1, 6
-          t6 = q(:, 1, k)*mmx(1, j)
-          t6 = t6 + q(:, 2, k)*mmx(2, j)
-          t6 = t6 + q(:, 3, k)*mmx(3, j)
-          dl(:, j) = dl(:, j) + wk*t6
-        end do
-      end if
-      ncont = ncont + wk*omk
+      ncont = ncont + (wk*om(k))    ! (the product rounded first, as it always was)
       ncone = ncone + wk*fr(k)
       if (reg(k) == CONTACT_OPEN) then
         nopen = nopen + wk
@@ -623,6 +654,7 @@ contains
     statev(MDS_EPS:MDS_EPS + 5) = statev(MDS_EPS:MDS_EPS + 5) + deps
     statev(MDS_AXIS:MDS_AXIS + 2) = axis
     statev(MDS_HAS_CONE) = merge(1.0_wp, 0.0_wp, has)
+
   end subroutine md_directions
 
   !> Per-direction state: directions, weights, force vectors g = gn+ n + gt1 t1 + gt2 t2
