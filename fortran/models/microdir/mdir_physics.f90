@@ -555,11 +555,14 @@ contains
     ! factors 0 and 1 (no branch).
     sacc = 0.0_wp
     dacc = 0.0_wp
+    fw = 1.0_wp
     do lo = 0, nd - 1, NL
       kk = min(lo, nd - NL)      ! the last block ends at nd; its lanes up to lo count nothing
-      do l = 1, NL
-        fw(l) = merge(1.0_wp, 0.0_wp, kk + l > lo)
-      end do
+      if (kk < lo) then
+        do l = 1, NL
+          fw(l) = merge(1.0_wp, 0.0_wp, kk + l > lo)
+        end do
+      end if
       !GCC$ ivdep
       do l = 1, NL
         k = kk + l
