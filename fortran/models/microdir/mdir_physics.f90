@@ -196,7 +196,7 @@ contains
     real(wp), intent(in) :: theta_e     !! cone half-angle (rad)
     real(wp), intent(in) :: w(:)        !! weights of the rule (-)
     real(wp), intent(out) :: clo(:), chi(:)  !! ramp limits in |n.a| (-)
-    real(wp) :: ce, se, cr, sr
+    real(wp) :: ce, se, cr, sr, f
     integer :: k
     ce = cos(theta_e)
     se = sin(theta_e)
@@ -204,8 +204,9 @@ contains
       cr = 1.0_wp - w(k)                  ! cos(rho_k)
       sr = sqrt(w(k)*(2.0_wp - w(k)))     ! sin(rho_k)
       clo(k) = max(ce*cr - se*sr, 0.0_wp) ! cos(min(theta_e + rho, pi/2))
-      chi(k) = 1.0_wp
-      if (se*cr > ce*sr) chi(k) = ce*cr + se*sr   ! cos(theta_e - rho) when theta_e > rho
+      ! cos(theta_e - rho) when theta_e > rho, else 1 (by a factor 0 or 1: no branch)
+      f = 0.5_wp - sign(0.5_wp, (ce*sr) - (se*cr))   ! (each product rounded: the test as written)
+      chi(k) = f*(ce*cr + se*sr) + (1.0_wp - f)
     end do
   end subroutine cone_limits
 
@@ -383,9 +384,10 @@ contains
     end if
     if (par%theta_e > 0.0_wp) then
       call cone_limits(par%theta_e, rule(:, 10), clo, chi)
+      ! 1/(chi - clo), 0 for an empty ramp (chi = clo; chi - clo is in [0, 1]): no branch
       do k = 1, nd
-        rdc(k) = 0.0_wp
-        if (chi(k) > clo(k)) rdc(k) = 1.0_wp/(chi(k) - clo(k))
+        f = 0.5_wp - sign(0.5_wp, clo(k) - chi(k))
+        rdc(k) = f*(1.0_wp/((chi(k) - clo(k)) + (1.0_wp - f)))
       end do
     end if
     axis = statev(MDS_AXIS:MDS_AXIS + 2)
