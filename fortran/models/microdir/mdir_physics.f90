@@ -301,7 +301,7 @@ contains
     logical :: has, anyx
     real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
     real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
-    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t6(6)
+    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
     real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
     real(wp) :: sacc(NL, 6), dacc(NL, 36), fw(NL)
     real(wp) :: fo, g1, g2, g3, m11, m21, m31, m22, m32, m23, m33, c1, c2, c3
@@ -525,21 +525,9 @@ contains
           dzdv(2:3, 1) = dzdz(2:3, 1)*en
           dzdv(2:3, 2:3) = et*dzdz(2:3, 2:3)
           e = ep(k)
-          ! (the products of matmul written out, in the order of its sums, without those by
-          ! the zeros of row 1: d gn_new/d z = (1, 0, 0), d gn_new/d dv = (E_n, 0, 0))
           if (hasx(k) /= 0) then
-            do i = 1, 6
-              t = 0.0_wp
-              t = t + dzdz(2, 1)*jx(1, i, k)
-              t = t + dzdz(2, 2)*jx(2, i, k)
-              t = t + dzdz(2, 3)*jx(3, i, k)
-              c = 0.0_wp
-              c = c + dzdz(3, 1)*jx(1, i, k)
-              c = c + dzdz(3, 2)*jx(2, i, k)
-              c = c + dzdz(3, 3)*jx(3, i, k)
-              jx(2, i, k) = t
-              jx(3, i, k) = c
-            end do
+            t36 = matmul(dzdz, jx(:, :, k))
+            jx(:, :, k) = t36
             jomx(:, k) = e*jomx(:, k)
           else
             jx(:, :, k) = 0.0_wp
@@ -552,18 +540,8 @@ contains
             do i = 1, 6
               dvx(:, i) = -rm*dv(k, :)*gf(i)
             end do
-            do i = 1, 6
-              t = 0.0_wp
-              t = t + en*dvx(1, i)
-              jx(1, i, k) = jx(1, i, k) + t
-              do l = 2, 3
-                t = 0.0_wp
-                t = t + dzdv(l, 1)*dvx(1, i)
-                t = t + dzdv(l, 2)*dvx(2, i)
-                t = t + dzdv(l, 3)*dvx(3, i)
-                jx(l, i, k) = jx(l, i, k) + t
-              end do
-            end do
+            t36 = matmul(dzdv, dvx)
+            jx(:, :, k) = jx(:, :, k) + t36
             hasx(k) = 1
             anyx = .true.
             jomx(:, k) = jomx(:, k) - (par%lambda*rm*dv(k, 1)*om(k))*gf
