@@ -248,28 +248,33 @@ subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega,
 end subroutine hm_md_fabric
 
 !> The increments of one mixed-control step (hm_pointdriver:mixed_step), for hmicro.driver.
+!> The record arrays are the caller's, written in place (records 1 .. nok only): Fortran-
+!> ordered views of the rows of row-major (n, ...) record arrays; rec_dd holds each DDSDDE
+!> transposed, i.e. the matrices themselves in a row-major (n, ntens, ntens) array.
 subroutine hm_mixed_step(props, nprops, ndi, nshr, ntens, nstatv, stress, statev, strain, ddsdde, &
                          eps0, eps_end, sig0, sig_end, ctl, ncd, nc, cmat, g, fa, fb, n, tol, &
-                         maxit, nh, rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, &
-                         status, info)
+                         maxit, ihead, nh, rec_stress, rec_strain, rec_dd, rec_head, rec_iter, &
+                         nok, status, info)
   use hm_kinds, only: wp
   use hm_pointdriver, only: mixed_step
   implicit none
   ! cmat and g have ncd >= 1 rows (f2py refuses empty arrays); the first nc are used
   integer, intent(in) :: nprops, ndi, nshr, ntens, nstatv, ncd, nc, n, maxit, nh
-  real(wp), intent(in) :: props(nprops)
-  real(wp), intent(inout) :: stress(ntens), statev(nstatv), strain(ntens), ddsdde(ntens, ntens)
-  real(wp), intent(in) :: eps0(ntens), eps_end(ntens), sig0(ntens), sig_end(ntens)
-  integer, intent(in) :: ctl(ntens)
-  real(wp), intent(in) :: cmat(ncd, ntens), g(ncd), fa, fb, tol
-  real(wp), intent(out) :: rec_stress(ntens, n), rec_strain(ntens, n), rec_dd(ntens, ntens, n)
-  real(wp), intent(out) :: rec_head(nh, n)
-  integer, intent(out) :: rec_iter(n), nok, status
-  real(wp), intent(out) :: info(4)
+  real(wp), intent(in) :: props(nprops)                                   !! PROPS
+  real(wp), intent(inout) :: stress(ntens), statev(nstatv), strain(ntens)  !! the point's state
+  real(wp), intent(inout) :: ddsdde(ntens, ntens)                         !! last DDSDDE
+  real(wp), intent(in) :: eps0(ntens), eps_end(ntens), sig0(ntens), sig_end(ntens) !! targets
+  integer, intent(in) :: ctl(ntens)                                       !! control codes
+  real(wp), intent(in) :: cmat(ncd, ntens), g(ncd), fa, fb, tol           !! constraints, tol
+  integer, intent(in) :: ihead(nh)                                        !! STATEV recorded
+  real(wp), intent(inout) :: rec_stress(ntens, n), rec_strain(ntens, n)   !! records
+  real(wp), intent(inout) :: rec_dd(ntens, ntens, n), rec_head(nh, n)     !! records
+  integer, intent(inout) :: rec_iter(n)                                   !! records
+  integer, intent(out) :: nok, status                                     !! done, status
+  real(wp), intent(out) :: info(4)                                        !! details
   call mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0, eps_end, sig0, sig_end, &
-                  ctl, cmat(1:nc, :), g(1:nc), fa, fb, n, tol, maxit, rec_stress, rec_strain, &
-                  rec_dd, rec_head, &
-                  rec_iter, nok, status, info)
+                  ctl, cmat(1:nc, :), g(1:nc), fa, fb, n, tol, maxit, ihead, rec_stress, &
+                  rec_strain, rec_dd, rec_head, rec_iter, nok, status, info)
 end subroutine hm_mixed_step
 
 !> Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal, ncoh > 1).

@@ -25,9 +25,16 @@ contains
 
   !> n equal increments from step fraction fa to fb. On return nok increments are done and
   !> recorded; if nok < n, status says why increment nok + 1 failed (a kernel status, or
-  !> DRV_*), and the state is that after increment nok.
+  !> DRV_*), and the state is that after increment nok. Only the records 1 .. nok are written
+  !> (the caller's arrays, e.g. views of its record rows: no copy, nothing cleared).
+  !> rec_dd(:, :, j) holds the transpose of increment j's DDSDDE, so that a row-major
+  !> (n, ntens, ntens) array of the caller holds the matrices themselves.
+  !>
+  !> The state after the last converged increment and the Newton trials of the next one live
+  !> in two columns of a work array whose roles swap when an increment converges: one copy of
+  !> STATEV per kernel call (the kernel updates its STATEV in place), none to commit one.
   pure subroutine mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0, eps_end, &
-                             sig0, sig_end, ctl, cmat, g, fa, fb, n, tol, maxit, &
+                             sig0, sig_end, ctl, cmat, g, fa, fb, n, tol, maxit, ihead, &
                              rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, status, info)
     real(wp), intent(in) :: props(:)                !! PROPS
     integer, intent(in) :: ndi, nshr                !! UMAT layout
@@ -44,23 +51,24 @@ contains
     integer, intent(in) :: n                        !! number of increments
     real(wp), intent(in) :: tol                     !! stress tolerance (absolute)
     integer, intent(in) :: maxit                    !! Newton iterations at most
-    real(wp), intent(out) :: rec_stress(:, :), rec_strain(:, :)  !! (ntens, n)
-    real(wp), intent(out) :: rec_dd(:, :, :)        !! (ntens, ntens, n)
-    real(wp), intent(out) :: rec_head(:, :)         !! STATEV(1:size(rec_head,1)) per increment
-    integer, intent(out) :: rec_iter(:)             !! Newton iterations per increment
+    integer, intent(in) :: ihead(:)                 !! STATEV indices recorded per increment
+    real(wp), intent(inout) :: rec_stress(:, :), rec_strain(:, :)  !! (ntens, n)
+    real(wp), intent(inout) :: rec_dd(:, :, :)      !! (ntens, ntens, n), DDSDDE transposed
+    real(wp), intent(inout) :: rec_head(:, :)       !! STATEV(ihead) after each increment
+    integer, intent(inout) :: rec_iter(:)           !! Newton iterations per increment
     integer, intent(out) :: nok                     !! increments done
     integer, intent(out) :: status                  !! HM_OK, a kernel status or DRV_*
     real(wp), intent(out) :: info(4)                !! details (kernel message, residual)
     integer :: nt, nc, ns, nu, j, it, i, k, nsub, iu(size(ctl)), is(size(ctl)), ie(size(ctl))
-    integer :: ne, nh
-    real(wp) :: f, deps(size(ctl)), s(size(ctl)), v(size(statev)), dd(size(ctl), size(ctl))
+    integer :: ne, cur
+    real(wp) :: f, deps(size(ctl)), s(size(ctl)), dd(size(ctl), size(ctl))
     real(wp) :: sigt(size(ctl)), gt(size(g)), jac(size(ctl), size(ctl)), rhs(size(ctl))
     real(wp) :: res
+    real(wp), allocatable :: sv(:, :)
     logical :: ok
 
     nt = size(ctl)
     nc = size(g)
-    nh = size(rec_head, 1)
     ns = 0
     nu = 0
     ne = 0
@@ -90,13 +98,13 @@ contains
       info(1:2) = [real(nu - ns, wp), real(nc, wp)]
       return
     end if
-    rec_stress = 0.0_wp
-    rec_strain = 0.0_wp
-    rec_dd = 0.0_wp
-    rec_head = 0.0_wp
-    rec_iter = 0
+    if (n < 1) return
+    ! sv(:, cur): the state after the last converged increment; sv(:, 3 - cur): the trials
+    allocate(sv(size(statev), 2))
+    cur = 1
+    sv(:, cur) = statev
 
-    do j = 1, n
+    increments: do j = 1, n
       f = fa + (fb - fa)*real(j, wp)/real(n, wp)
       deps = 0.0_wp
       do k = 1, ne
@@ -126,12 +134,12 @@ contains
       do it = 1, max(1, maxit)
         if (.not. all(finite(deps))) then
           status = DRV_SINGULAR
-          return
+          exit increments
         end if
         s = stress
-        v = statev
-        call umat_core(s, v, dd, deps, props, ndi, nshr, nsub, status, info)
-        if (status /= HM_OK) return
+        sv(:, 3 - cur) = sv(:, cur)
+        call umat_core(s, sv(:, 3 - cur), dd, deps, props, ndi, nshr, nsub, status, info)
+        if (status /= HM_OK) exit increments
         res = 0.0_wp
         do k = 1, ns
           rhs(k) = s(is(k)) - sigt(k)
@@ -141,7 +149,7 @@ contains
         if (it >= maxit) then   ! (maxit <= 0 too: one evaluation, never "converged" unless it is)
           status = DRV_NO_CONVERGENCE
           info(1:2) = [res, tol]
-          return
+          exit increments
         end if
         do k = 1, ns
           jac(k, 1:nu) = dd(is(k), iu(1:nu))
@@ -153,22 +161,23 @@ contains
         call solve_small(nu, jac, rhs, ok)
         if (.not. ok) then
           status = DRV_SINGULAR
-          return
+          exit increments
         end if
         deps(iu(1:nu)) = deps(iu(1:nu)) - rhs(1:nu)
       end do
 
+      cur = 3 - cur                 ! the converged trial is the new state
       stress = s
-      statev = v
       strain = strain + deps
       ddsdde = dd
       nok = j
       rec_stress(:, j) = stress
       rec_strain(:, j) = strain
-      rec_dd(:, :, j) = dd
-      rec_head(:, j) = statev(1:nh)
+      rec_dd(:, :, j) = transpose(dd)
+      rec_head(:, j) = sv(ihead, cur)
       rec_iter(j) = it
-    end do
+    end do increments
+    statev = sv(:, cur)
   end subroutine mixed_step
 
   !> Solve the m x m system a x = b in place (b <- x) by Gaussian elimination with partial

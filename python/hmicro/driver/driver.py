@@ -160,11 +160,15 @@ class Driver:
             self.p0 = float(-np.mean(self.point.stress[:3]))
         else:
             self.p0 = float(-0.5*(self.point.stress[0] + self.point.stress[1]))
-        self._props = np.ascontiguousarray(material.props, dtype=np.float64)
+        # PROPS once (the kernel validated them when the point was made; the material is
+        # frozen): the same array for every kernel call of every run of this driver
+        self._props = self.point._props
         # the STATEV entries recorded at every increment (void ratio or contact number,
-        # fractions sliding and open, ...), by name from the material's layout
+        # fractions sliding and open, ...), by name from the material's layout; the kernel
+        # takes their 1-based indices (at least one: f2py refuses empty arrays; the extra
+        # column is dropped when there is none)
         self._head = material.layout.indices(recorded_state(material).values())
-        self._nhead = max(self._head, default=0) + 1    # the kernel returns STATEV(1:nhead)
+        self._ihead = np.array([i + 1 for i in self._head] or [1], dtype=np.int32)
 
     # --------------------------------------------------------------------- run --
     def run(self, steps: Sequence[Step | Mapping], fabric_at: Sequence[int] | str = (),
@@ -176,7 +180,7 @@ class Driver:
         """
         steps = self._checked_steps(steps)
         nrec = 1 + sum(s.increments for s in steps)
-        rec = _Records(nrec, self.ntens, len(self._head), self._kept(fabric_at, nrec))
+        rec = _Records(nrec, self.ntens, len(self._ihead), self._kept(fabric_at, nrec))
         state = _State.of(self.point)
         self._record(rec, 0, -1, state)
         rec.keep_state(0, state.statev)
@@ -185,12 +189,13 @@ class Driver:
         for istep, step in enumerate(steps):
             j = self._run_step(istep, step, state, rec, j, bar)
         bar.close()
-        self.point.set_state(state.stress, state.statev, state.strain, np.array(state.ddf))
+        self.point.set_state(state.stress, state.statev, state.strain, state.ddf)
         meta = {"steps": [s.as_dict() for s in steps], "tol": self.tol,
                 "max_iter": self.max_iter, "max_cutbacks": self.max_cutbacks,
                 "p0": self.p0, "description": description, "ntens": self.ntens}
-        return Result.from_records(self.material, rec.stress, rec.strain, rec.dd, rec.head,
-                                   rec.step, rec.iters, rec.cuts, rec.snaps, meta, rec.tol)
+        return Result.from_records(self.material, rec.stress, rec.strain, rec.dd,
+                                   rec.head[:, :len(self._head)], rec.step, rec.iters, rec.cuts,
+                                   rec.snaps, meta, rec.tol)
 
     def _checked_steps(self, steps) -> list[Step]:
         """The steps as :class:`Step` objects, each with this material's layout, and at most
@@ -226,8 +231,14 @@ class Driver:
                 cuts: int = 0, tol: float = 0.0) -> None:
         """Record ``j`` from the current state (the initial one, or after a cut-back
         increment)."""
-        rec.put(j, istep, state.stress, state.strain, np.array(state.ddf),
-                state.statev[self._head], iters, cuts, tol)
+        rec.stress[j] = state.stress
+        rec.strain[j] = state.strain
+        rec.dd[j] = state.ddf
+        rec.head[j] = state.statev[self._ihead - 1]
+        rec.step[j] = istep
+        rec.iters[j] = iters
+        rec.cuts[j] = cuts
+        rec.tol[j] = tol
 
     def _plan(self, step: Step, state: "_State") -> "_Plan":
         """The kernel's arguments for ``step`` from the current state: control codes, start
@@ -256,13 +267,35 @@ class Driver:
         return _Plan(S, codes, eps0, eps_end, sig0, sig_end, nc, cmat, g, self.tol*scale,
                      scale)
 
-    def _advance(self, plan: "_Plan", state: "_State", fa: float, fb: float, m: int):
+    def _advance(self, plan: "_Plan", state: "_State", fa: float, fb: float, m: int,
+                 rec: "_Records | None", j: int) -> tuple[int, int, np.ndarray, np.ndarray]:
         """``m`` increments from fraction ``fa`` to ``fb`` of the step in the kernel's point
-        driver; the state is updated in place up to the last converged increment."""
-        return K.mixed_step(self._props, self._ndi, self._nshr, state.stress, state.statev,
-                            state.strain, state.ddf, plan.eps0, plan.eps_end, plan.sig0,
-                            plan.sig_end, plan.codes, plan.nc, plan.cmat, plan.g, fa, fb, m,
-                            plan.atol, self.max_iter, self._nhead)
+        driver, recorded by the kernel in place as records ``j + 1`` ... ``j + nok`` of
+        ``rec`` (``rec=None``: in a scratch record); the state is updated in place up to the
+        last converged increment. Returns (nok, status, info, Newton iterations of the
+        increments)."""
+        if rec is None:
+            rs, re_, rdd, rh, rit = self._scratch(m)
+        else:
+            a, b = j + 1, j + 1 + m
+            # Fortran-ordered views of the record rows: the kernel writes the records
+            rs, re_, rdd, rh = (rec.stress[a:b].T, rec.strain[a:b].T,
+                                rec.dd[a:b].T, rec.head[a:b].T)
+            rit = rec.iters[a:b]
+        nok, status, info = K.mixed_step(
+            self._props, self._ndi, self._nshr, state.stress, state.statev, state.strain,
+            state.ddf, plan.eps0, plan.eps_end, plan.sig0, plan.sig_end, plan.codes, plan.nc,
+            plan.cmat, plan.g, fa, fb, m, plan.atol, self.max_iter, self._ihead, rs, re_, rdd,
+            rh, rit)
+        return nok, status, info, rit
+
+    def _scratch(self, m: int):
+        """Record arrays for ``m`` increments that are not kept (the pieces of a cut-back
+        increment), in the layout of :meth:`_advance`'s views."""
+        nt, nh = self.ntens, len(self._ihead)
+        return (np.empty((nt, m), order="F"), np.empty((nt, m), order="F"),
+                np.empty((nt, nt, m), order="F"), np.empty((nh, m), order="F"),
+                np.zeros(m, dtype=np.int32))
 
     def _run_step(self, istep: int, step: Step, state: "_State", rec: "_Records", j: int,
                   bar: Progress) -> int:
@@ -277,12 +310,11 @@ class Driver:
             # a run of increments up to the next record whose fabric is kept
             nxt = min((r for r in rec.keep if r > j), default=rec.n)
             m = min(n - k + 1, nxt - j)
-            rs, re_, rdd, rh, rit, nok, _status, _info = self._advance(
-                plan, state, (k - 1)/n, (k - 1 + m)/n, m)
-            for q in range(nok):
-                j += 1
-                rec.put(j, istep, rs[:, q], re_[:, q], rdd[:, :, q], rh[self._head, q],
-                        rit[q], 0, tol)
+            nok, _status, _info, _it = self._advance(plan, state, (k - 1)/n, (k - 1 + m)/n,
+                                                     m, rec, j)
+            rec.step[j + 1:j + 1 + nok] = istep
+            rec.tol[j + 1:j + 1 + nok] = tol
+            j += nok
             k += nok
             if nok < m:
                 # increment k failed: halve it until its pieces pass (cutbacks)
@@ -307,7 +339,7 @@ class Driver:
         iters = cuts = 0
         while pending:
             a_, b_, depth = pending.pop()
-            _rs, _re, _rdd, _rh, rit, nok, status, info = self._advance(plan, state, a_, b_, 1)
+            nok, status, info, rit = self._advance(plan, state, a_, b_, 1, None, 0)
             if nok == 1:
                 iters += int(rit[0])
                 continue
@@ -418,18 +450,6 @@ class _Records:
         self.cuts = np.zeros(n, dtype=np.int32)
         self.tol = np.zeros(n)
         self.snaps: dict[int, np.ndarray] = {}
-
-    def put(self, j: int, istep: int, stress, strain, dd, head, iters: int, cuts: int,
-            tol: float) -> None:
-        """Record ``j``."""
-        self.stress[j] = stress
-        self.strain[j] = strain
-        self.dd[j] = dd
-        self.head[j] = head
-        self.step[j] = istep
-        self.iters[j] = iters
-        self.cuts[j] = cuts
-        self.tol[j] = tol
 
     def keep_state(self, j: int, statev: np.ndarray) -> None:
         """Keep a copy of ``statev`` at record ``j`` if it is one of ``keep``."""

@@ -129,15 +129,21 @@ def update(stress, statev, dstrain, props, ndi: int, nshr: int):
 
 def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
                sig0, sig_end, codes, nc: int, cmat, g, fa: float, fb: float, n: int,
-               tol: float, max_iter: int, nhead: int):
-    """``m`` increments of a mixed-control step in the kernel's point driver
+               tol: float, max_iter: int, ihead, rec_stress, rec_strain, rec_dd, rec_head,
+               rec_iter):
+    """``n`` increments of a mixed-control step in the kernel's point driver
     (``hm_mixed_step``, fortran/driver/hm_pointdriver.f90). ``stress``, ``statev``, ``strain`` and
-    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment.
-    Returns (rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, status, info), with
-    ``rec_head`` the first ``nhead`` STATEV entries after each increment."""
+    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment, and
+    the records of the increments done are written in place: ``rec_stress``, ``rec_strain``
+    (ntens x n), ``rec_dd`` (ntens x ntens x n, each DDSDDE transposed), ``rec_head``
+    (STATEV at the 1-based indices ``ihead`` after each increment, len(ihead) x n) and
+    ``rec_iter`` (int32, n), all Fortran-ordered: views ``a[j:j + n].T`` of row-major record
+    arrays (n x ...), in which each DDSDDE then reads as itself. Only the records of the
+    increments done are written. Returns (nok, status, info)."""
     return _kernel.hm_mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0,
-                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, n, tol,
-                                 max_iter, nhead)
+                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, tol,
+                                 max_iter, ihead, rec_stress, rec_strain, rec_dd, rec_head,
+                                 rec_iter, n=n)
 
 
 #: keys of :func:`hmodel_fabric`, in the kernel's order (``hm_fabric``)
