@@ -20,25 +20,31 @@ subroutine hm_update(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprop
   call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
 end subroutine hm_update
 
-!> One UMAT call on copies of STRESS and STATEV, returned with DDSDDE (the point's arrays are
-!> left as they are): hm_update with the copies made by f2py, for MaterialPoint.trial/update.
-subroutine hm_trial(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprops, ndi, nshr, &
-                    nsub, status, info)
+!> One UMAT call from the state (stress0, statev0), which is left as it is: the new STRESS and
+!> STATEV come back as new arrays with DDSDDE. For MaterialPoint.trial/update, whose two
+!> layouts are NTENS = 4 (NDI = 3, NSHR = 1) and NTENS = 6 (NDI = 3, NSHR = 3): NSHR = NTENS - 3
+!> (the kernel refuses any other NTENS, HM_ERR_NTENS). The copies are made here and the details
+!> of a refusal go to the caller's buffer `info`, so that a call allocates only the three
+!> arrays it returns.
+subroutine hm_trial(stress0, statev0, dstran, props, info, ntens, nstatv, nprops, stress, &
+                    statev, ddsdde, nsub, status)
   use hm_kinds, only: wp
   use hm_umat, only: umat_core
   implicit none
-  integer, intent(in) :: ntens, nstatv, nprops, ndi, nshr
-  real(wp), intent(inout) :: stress(ntens)        !! STRESS, tension positive (a copy, returned)
-  !f2py intent(in, out, copy) stress
-  real(wp), intent(inout) :: statev(nstatv)       !! STATEV (a copy, returned)
-  !f2py intent(in, out, copy) statev
-  real(wp), intent(out) :: ddsdde(ntens, ntens)   !! DDSDDE
+  integer, intent(in) :: ntens, nstatv, nprops
+  real(wp), intent(in) :: stress0(ntens)          !! STRESS at the start, tension positive
+  real(wp), intent(in) :: statev0(nstatv)         !! STATEV at the start
   real(wp), intent(in) :: dstran(ntens)           !! DSTRAN, engineering shear
   real(wp), intent(in) :: props(nprops)           !! PROPS
+  real(wp), intent(inout) :: info(4)              !! details for hm_message (written)
+  real(wp), intent(out) :: stress(ntens)          !! new STRESS (STRESS0 when refused)
+  real(wp), intent(out) :: statev(nstatv)         !! new STATEV (STATEV0 when refused)
+  real(wp), intent(out) :: ddsdde(ntens, ntens)   !! DDSDDE
   integer, intent(out) :: nsub                    !! sub-increments used
   integer, intent(out) :: status                  !! HM_OK = 0 or an error code
-  real(wp), intent(out) :: info(4)                !! details for hm_message
-  call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
+  stress = stress0
+  statev = statev0
+  call umat_core(stress, statev, ddsdde, dstran, props, 3, ntens - 3, nsub, status, info)
 end subroutine hm_trial
 
 !> Message for a status code.
@@ -288,3 +294,4 @@ subroutine hm_state_name_coh(i, ndir, ncoh, name)
   character(len=80) :: desc
   call material_state_info(HMOD_ID, i, ndir, ncoh, name, unit, desc)
 end subroutine hm_state_name_coh
+

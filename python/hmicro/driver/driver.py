@@ -54,7 +54,7 @@ from .._progress import Progress
 from ..kernel import api as K
 from ..materials.base import Material
 from .point import MaterialPoint
-from .results import Result, recorded_state
+from .results import Result, _recorded_state
 from .step import COMPONENTS, COMPONENTS_3D, LAYOUTS, Step
 
 if TYPE_CHECKING:
@@ -167,7 +167,7 @@ class Driver:
         # fractions sliding and open, ...), by name from the material's layout; the kernel
         # takes their 1-based indices (at least one: f2py refuses empty arrays; the extra
         # column is dropped when there is none)
-        self._head = material.layout.indices(recorded_state(material).values())
+        self._head = material.layout.indices(n for _q, n in _recorded_state(material.layout))
         self._ihead = np.array([i + 1 for i in self._head] or [1], dtype=np.int32)
 
     # --------------------------------------------------------------------- run --

@@ -11,6 +11,8 @@ from ..materials.base import Material
 __all__ = ["MaterialPoint"]
 
 _LAYOUT = {4: (3, 1), 6: (3, 3)}
+_trial = K.trial
+_ndarray = np.ndarray
 
 
 class MaterialPoint:
@@ -89,10 +91,15 @@ class MaterialPoint:
         self.strain = np.zeros(ntens, dtype=np.float64)
         self.ddsdde = np.zeros((ntens, ntens), order="F")
         self.nsub = 0
+        self._shape = (ntens,)
+        self._info = np.zeros(4)       # the kernel's details of a refusal (hm_trial writes them)
         # The first call builds the state from the stress and applies a zero increment.
         self.update(np.zeros(ntens))
 
     # ------------------------------------------------------------------ updates --
+    # The two updates call the compiled entry directly (K.trial, hm_trial: it copies the
+    # state and returns new arrays): checked here is only what the kernel does not check
+    # itself, the shape of dstrain, and that costs nothing for an ndarray of the right shape.
     def update(self, dstrain: ArrayLike, commit: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """One UMAT call with the Voigt strain increment ``dstrain``.
 
@@ -106,7 +113,12 @@ class MaterialPoint:
         With ``commit=False`` the point is left unchanged (a trial for Newton iterations).
         Raises a :class:`~hmicro.KernelError` subclass on failure; the point is then unchanged.
         """
-        stress, statev, ddsdde, nsub = self._call(dstrain)
+        if type(dstrain) is not _ndarray or dstrain.shape != self._shape:
+            dstrain = self._dstrain(dstrain)
+        stress, statev, ddsdde, nsub, status = _trial(self.stress, self.statev, dstrain,
+                                                      self._props, self._info)
+        if status:
+            self._refused(status)
         if commit:
             self.stress = stress
             self.statev = statev
@@ -118,21 +130,26 @@ class MaterialPoint:
         return stress, ddsdde
 
     def trial(self, dstrain: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Stress, tangent and state after ``dstrain`` without changing the point."""
-        stress, statev, ddsdde, _ = self._call(dstrain)
+        """Stress, tangent and state after ``dstrain`` without changing the point (new
+        arrays)."""
+        if type(dstrain) is not _ndarray or dstrain.shape != self._shape:
+            dstrain = self._dstrain(dstrain)
+        stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev, dstrain,
+                                                       self._props, self._info)
+        if status:
+            self._refused(status)
         return stress, ddsdde, statev
 
-    def _call(self, dstrain):
-        """One kernel call on copies of the state: (stress, statev, ddsdde, nsub), new arrays
-        (the copies are made by the compiled wrapper, hm_trial)."""
-        dstrain = np.ascontiguousarray(dstrain, dtype=np.float64)
-        if dstrain.shape != (self.ntens,):
-            raise ValueError(f"dstrain must have {self.ntens} components, got {dstrain.shape}")
-        stress, statev, ddsdde, nsub, status, info = K.trial(
-            self.stress, self.statev, dstrain, self._props, self._ndi, self._nshr)
-        if status != 0:
-            K.check(status, info, self._props, "material point update")
-        return stress, statev, ddsdde, nsub
+    def _dstrain(self, dstrain) -> np.ndarray:
+        """``dstrain`` as float64 NTENS-vector (ValueError for another shape)."""
+        d = np.ascontiguousarray(dstrain, dtype=np.float64)
+        if d.shape != self._shape:
+            raise ValueError(f"dstrain must have {self.ntens} components, got {d.shape}")
+        return d
+
+    def _refused(self, status: int) -> None:
+        """Raise the kernel's error for a refused call (the point is unchanged)."""
+        K.check(status, self._info.copy(), self._props, "material point update")
 
     def set_state(self, stress: ArrayLike, statev: ArrayLike, strain: ArrayLike,
                   ddsdde: ArrayLike | None = None) -> None:
@@ -147,7 +164,7 @@ class MaterialPoint:
         """An independent copy (same material)."""
         new = object.__new__(MaterialPoint)
         new.__dict__.update(self.__dict__)
-        for key in ("stress", "statev", "strain", "ddsdde"):
+        for key in ("stress", "statev", "strain", "ddsdde", "_info"):
             setattr(new, key, getattr(self, key).copy())
         return new
 

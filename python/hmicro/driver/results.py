@@ -23,6 +23,7 @@ import csv
 import io
 import json
 import os
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -118,8 +119,15 @@ STATE_QUANTITIES = {
 def recorded_state(material) -> dict[str, str]:
     """The :data:`STATE_QUANTITIES` that ``material``'s STATEV layout holds, in the order of
     the Result's columns: quantity -> STATEV name."""
-    names = set(material.layout.statev_names)
-    return {q: n for q, n in STATE_QUANTITIES.items() if n in names}
+    return dict(_recorded_state(material.layout))
+
+
+@lru_cache(maxsize=64)
+def _recorded_state(layout) -> tuple[tuple[str, str], ...]:
+    """:func:`recorded_state` of a :class:`~hmicro.kernel.Layout` (the layouts are cached
+    objects: one look through the STATEV names per layout)."""
+    names = set(layout.statev_names)
+    return tuple((q, n) for q, n in STATE_QUANTITIES.items() if n in names)
 
 
 _RAW = {

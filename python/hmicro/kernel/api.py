@@ -115,10 +115,13 @@ def extension_dir() -> Path:
     return Path(_kernel.__file__).resolve().parent
 
 
-def trial(stress, statev, dstrain, props, ndi: int, nshr: int):
-    """One UMAT call on copies of the state (``hm_trial``): (stress, statev, ddsdde, nsub,
-    status, info), new arrays; the arguments are left unchanged."""
-    return _kernel.hm_trial(stress, statev, dstrain, props, ndi, nshr)
+#: One UMAT call from a state that is left as it is (``hm_trial``, the entry of
+#: :class:`~hmicro.MaterialPoint`): ``trial(stress, statev, dstrain, props, info)`` returns
+#: (stress, statev, ddsdde, nsub, status), the first three new arrays; ``info`` (float64,
+#: 4 entries, the caller's buffer) receives the details of a refusal for :func:`check`.
+#: NTENS = 4 or 6, with NDI = 3 and NSHR = NTENS - 3. The compiled function itself, with no
+#: Python wrapper: it is the hot path of a material point.
+trial = _kernel.hm_trial
 
 
 def update(stress, statev, dstrain, props, ndi: int, nshr: int):
