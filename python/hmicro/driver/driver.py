@@ -52,6 +52,7 @@ from .. import _options as _opt
 from .._errors import KernelError, OptionError
 from .._progress import Progress
 from ..kernel import api as K
+from ..kernel.layouts import layout_of
 from ..materials.base import Material
 from .point import MaterialPoint
 from .results import Result, _recorded_state
@@ -167,7 +168,8 @@ class Driver:
         # fractions sliding and open, ...), by name from the material's layout; the kernel
         # takes their 1-based indices (at least one: f2py refuses empty arrays; the extra
         # column is dropped when there is none)
-        self._head = material.layout.indices(n for _q, n in _recorded_state(material.layout))
+        lay = layout_of(self._props)
+        self._head = lay.indices(n for _q, n in _recorded_state(lay))
         self._ihead = np.array([i + 1 for i in self._head] or [1], dtype=np.int32)
 
     # --------------------------------------------------------------------- run --
@@ -195,7 +197,7 @@ class Driver:
                 "p0": self.p0, "description": description, "ntens": self.ntens}
         return Result.from_records(self.material, rec.stress, rec.strain, rec.dd,
                                    rec.head[:, :len(self._head)], rec.step, rec.iters, rec.cuts,
-                                   rec.snaps, meta, rec.tol)
+                                   rec.snaps, meta, rec.tol, props=self._props)
 
     def _checked_steps(self, steps) -> list[Step]:
         """The steps as :class:`Step` objects, each with this material's layout, and at most

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..kernel.layouts import layout_of
 from ..materials.base import Material
 from .point import MaterialPoint
 
@@ -184,13 +185,17 @@ class Result:
     def from_records(cls, material: Material, stress: np.ndarray, strain: np.ndarray,
                      ddsdde: np.ndarray, hdr: np.ndarray, step: np.ndarray, iters: np.ndarray,
                      cuts: np.ndarray, snaps: dict, meta: dict,
-                     tolerance: np.ndarray | None = None) -> "Result":
+                     tolerance: np.ndarray | None = None, *,
+                     props: np.ndarray | None = None) -> "Result":
         """A Result from the driver's record arrays (UMAT convention). ``hdr`` holds one
-        column per :func:`recorded_state` entry of ``material``, in that order."""
+        column per :func:`recorded_state` entry of ``material``, in that order. ``props``:
+        the material's PROPS vector when the caller has it at hand (it is otherwise rebuilt
+        from the material)."""
         e = -strain
         s = -stress
         meta = dict(meta)
-        state = {q: hdr[:, c] for c, q in enumerate(recorded_state(material))}
+        props = material.props if props is None else props
+        state = {q: hdr[:, c] for c, (q, _n) in enumerate(_recorded_state(layout_of(props)))}
         if stress.shape[1] == 6:
             meta["ntens"] = 6
             s3 = 0.5*(s[:, 1] + s[:, 2])
@@ -204,7 +209,7 @@ class Result:
                 "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
                 "stress": stress, "strain": strain, "ddsdde": ddsdde,
             }
-            return cls._finish(material, data, meta, snaps)
+            return cls._finish(material, props, data, meta, snaps)
         data = {
             "axial_strain": e[:, 0], "lateral_strain": e[:, 1], "shear_strain": e[:, 3],
             "volumetric_strain": e[:, 0] + e[:, 1],
@@ -215,13 +220,13 @@ class Result:
             "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
             "stress": stress, "strain": strain, "ddsdde": ddsdde,
         }
-        return cls._finish(material, data, meta, snaps)
+        return cls._finish(material, props, data, meta, snaps)
 
     @classmethod
-    def _finish(cls, material, data, meta, snaps):
+    def _finish(cls, material, props, data, meta, snaps):
         meta.setdefault("stress_unit", "Pa")
         meta["material"] = {"class": type(material).__name__,
-                            "props": [float(x) for x in material.props],
+                            "props": [float(x) for x in props],
                             "prop_names": list(material.prop_names)}
         return cls(data, meta, snaps, material)
 
