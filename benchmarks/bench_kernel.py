@@ -87,15 +87,18 @@ def main(argv=None):
     print(f"reference vs kernel stress after the increment, ndir=90: largest difference "
           f"{np.max(np.abs(s_ref - s_k))/np.max(np.abs(s_k)):.1e} of the largest component")
 
-    n = 3000
-    tpy = np.inf
+    # MaterialPoint.trial against the compiled loop, in equally short runs, interleaved (a
+    # long run has fewer chances of a quiet stretch of the shared machine than a short one)
+    n = 500
+    tpy = sec = np.inf
     dsmall = deps*0.1
-    for _ in range(3):
+    trial = p.trial
+    for _ in range(max(40, 6*args.reps)):
         t0 = time.perf_counter()
         for _ in range(n):
-            p.trial(dsmall)
+            trial(dsmall)
         tpy = min(tpy, (time.perf_counter() - t0)/n)
-    sec = min(kernel_time(p, deps*0.1, mat.props, 20000) for _ in range(3))
+        sec = min(sec, kernel_time(p, dsmall, p._props, n))
     print(f"Python MaterialPoint.trial, ndir=90: {tpy*1e6:.2f} us per call "
           f"(kernel {sec*1e6:.2f} us, {1e6*(tpy - sec):.2f} us outside the kernel)")
 
