@@ -158,7 +158,8 @@ class Driver:
         else:
             self.point = MaterialPoint(material, p0=p0, ntens=self.ntens)
         if self.three_d:
-            self.p0 = float(-np.mean(self.point.stress[:3]))
+            sp = self.point.stress
+            self.p0 = -(float(sp[0]) + float(sp[1]) + float(sp[2]))/3.0   # as np.mean sums
         else:
             self.p0 = float(-0.5*(self.point.stress[0] + self.point.stress[1]))
         # PROPS once (the kernel validated them when the point was made; the material is
@@ -363,16 +364,16 @@ class Driver:
     def _check_converged(istep, step, rec_stress, j0, j1, sig0, sig_end, S, atol, scale, bar):
         """Every record of the step meets its stress targets (a guard: the kernel's point
         driver only returns converged increments; an unconverged one is never recorded)."""
-        n = step.increments
-        f = (np.arange(j0 + 1, j1 + 1) - j0)/n
-        tgt = sig0[S][None, :] + f[:, None]*(sig_end[S] - sig0[S])[None, :]
-        res = np.abs(rec_stress[j0 + 1:j1 + 1][:, S] - tgt).max(axis=1, initial=0.0)
-        bad = np.flatnonzero(~(res <= atol + 1e-9*scale))
-        if bad.size:
+        f = np.arange(1, j1 - j0 + 1)/step.increments
+        s0 = sig0[S]
+        tgt = s0 + f[:, None]*(sig_end[S] - s0)
+        res = np.abs(rec_stress[j0 + 1:j1 + 1, S] - tgt).max(axis=1, initial=0.0)
+        ok = res <= atol + 1e-9*scale
+        if not ok.all():
             bar.close()
-            k = int(bad[0]) + 1
-            raise DriverError(istep, step.name, k,
-                              f"not converged: stress residual {res[bad[0]]:.3g} above the "
+            k = int(np.argmin(ok))
+            raise DriverError(istep, step.name, k + 1,
+                              f"not converged: stress residual {res[k]:.3g} above the "
                               f"tolerance {atol:.3g}; the increment was not recorded")
 
     def _failure(self, status, info):

@@ -84,7 +84,8 @@ class MaterialPoint:
         self.stress = np.array(stress, dtype=np.float64)
         if self.stress.shape != (ntens,):
             raise ValueError(f"stress must have {ntens} components, got shape {self.stress.shape}")
-        pm = -float(np.mean(self.stress[:3]))
+        s = self.stress
+        pm = -(float(s[0]) + float(s[1]) + float(s[2]))/3.0    # np.mean's sum and division
         if pm > 0 and pm != material.p0:
             _units.check_pressure(material, pm, "p0", stacklevel=3)
         self.statev = np.zeros(material.nstatv, dtype=np.float64)
