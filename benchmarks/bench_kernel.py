@@ -89,18 +89,25 @@ def main(argv=None):
 
     # MaterialPoint.trial against the compiled loop, in equally short runs, interleaved (a
     # long run has fewer chances of a quiet stretch of the shared machine than a short one)
+    # (and with out=: into the caller's arrays, none made per call)
     n = 500
-    tpy = sec = np.inf
+    tpy = tout = sec = np.inf
     dsmall = deps*0.1
     trial = p.trial
+    out = (np.empty(4), np.empty((4, 4), order="F"), np.empty(p.statev.size))
     for _ in range(max(40, 6*args.reps)):
         t0 = time.perf_counter()
         for _ in range(n):
             trial(dsmall)
         tpy = min(tpy, (time.perf_counter() - t0)/n)
+        t0 = time.perf_counter()
+        for _ in range(n):
+            trial(dsmall, out)
+        tout = min(tout, (time.perf_counter() - t0)/n)
         sec = min(sec, kernel_time(p, dsmall, p._props, n))
     print(f"Python MaterialPoint.trial, ndir=90: {tpy*1e6:.2f} us per call "
-          f"(kernel {sec*1e6:.2f} us, {1e6*(tpy - sec):.2f} us outside the kernel)")
+          f"(kernel {sec*1e6:.2f} us, {1e6*(tpy - sec):.2f} us outside the kernel); "
+          f"with out=: {tout*1e6:.2f} us ({1e6*(tout - sec):.2f} us outside)")
 
     # FE-sized increments: the default DE_SUB (1e-2) keeps them in one sub-increment; a small
     # DE_SUB chains sub-increments (scalar path, sensitivities carried through them). The

@@ -47,6 +47,29 @@ subroutine hm_trial(stress0, statev0, dstran, props, info, ntens, nstatv, nprops
   call umat_core(stress, statev, ddsdde, dstran, props, 3, ntens - 3, nsub, status, info)
 end subroutine hm_trial
 
+!> hm_trial into the caller's arrays (stress, statev, ddsdde: float64, contiguous, DDSDDE in
+!> Fortran order; not those of stress0 and statev0): no array is made, for loops of trials.
+subroutine hm_trial_into(stress0, statev0, dstran, props, info, stress, statev, ddsdde, ntens, &
+                         nstatv, nprops, nsub, status)
+  use hm_kinds, only: wp
+  use hm_umat, only: umat_core
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops
+  real(wp), intent(in) :: stress0(ntens)          !! STRESS at the start, tension positive
+  real(wp), intent(in) :: statev0(nstatv)         !! STATEV at the start
+  real(wp), intent(in) :: dstran(ntens)           !! DSTRAN, engineering shear
+  real(wp), intent(in) :: props(nprops)           !! PROPS
+  real(wp), intent(inout) :: info(4)              !! details for hm_message (written)
+  real(wp), intent(inout) :: stress(ntens)        !! new STRESS (STRESS0 when refused)
+  real(wp), intent(inout) :: statev(nstatv)       !! new STATEV (STATEV0 when refused)
+  real(wp), intent(inout) :: ddsdde(ntens, ntens) !! DDSDDE
+  integer, intent(out) :: nsub                    !! sub-increments used
+  integer, intent(out) :: status                  !! HM_OK = 0 or an error code
+  stress = stress0
+  statev = statev0
+  call umat_core(stress, statev, ddsdde, dstran, props, 3, ntens - 3, nsub, status, info)
+end subroutine hm_trial_into
+
 !> Message for a status code.
 subroutine hm_message(status, info, props, nprops, msg)
   use hm_kinds, only: wp

@@ -128,3 +128,24 @@ def test_records_do_not_depend_on_the_runs_of_the_point_driver(mat):
     split = lab.drained_biaxial(mat, P0, 0.02, 80, fabric_at=(0.005, 0.0051, 0.01, 0.015))
     for name in ("stress", "strain", "ddsdde", "void_ratio", "iterations", "step"):
         assert np.array_equal(whole[name], split[name]), name
+
+
+def test_trial_into_given_arrays_equals_trial(mat):
+    """trial(d, out=...) writes into the caller's arrays exactly what trial(d) returns, and
+    leaves the point as it was; arrays of another layout, or the point's own, are refused."""
+    pt = hmicro.MaterialPoint(mat, p0=P0)
+    pt.update(np.array([-2e-3, 4e-4, 0.0, 0.0]))
+    d = np.array([-1e-4, 2e-5, 0.0, 0.0])
+    before = (pt.stress.copy(), pt.statev.copy())
+    out = (np.full(4, np.nan), np.full((4, 4), np.nan, order="F"), np.full(mat.nstatv, np.nan))
+    got = pt.trial(d, out=out)
+    assert got is out
+    assert all(np.array_equal(x, y) for x, y in zip(pt.trial(d), out))
+    assert np.array_equal(pt.stress, before[0]) and np.array_equal(pt.statev, before[1])
+    bad = [(np.empty(4), np.empty((4, 4)), np.empty(mat.nstatv)),                 # C order
+           (np.empty(4), np.empty((4, 4), order="F"), np.empty(mat.nstatv - 1)),
+           (np.empty(4), np.empty((4, 4), order="F"), pt.statev)]
+    for o in bad:
+        with pytest.raises(ValueError, match="out must"):
+            pt.trial(d, out=o)
+    assert np.array_equal(pt.statev, before[1])

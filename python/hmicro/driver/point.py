@@ -12,6 +12,7 @@ __all__ = ["MaterialPoint"]
 
 _LAYOUT = {4: (3, 1), 6: (3, 3)}
 _trial = K.trial
+_trial_into = K.trial_into
 _ndarray = np.ndarray
 
 
@@ -130,16 +131,49 @@ class MaterialPoint:
             return stress.copy(), ddsdde.copy(order="K")
         return stress, ddsdde
 
-    def trial(self, dstrain: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Stress, tangent and state after ``dstrain`` without changing the point (new
-        arrays)."""
+    def trial(self, dstrain: ArrayLike, out: tuple[np.ndarray, np.ndarray, np.ndarray] |
+              None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Stress, tangent and state after ``dstrain`` without changing the point.
+
+        Parameters
+        ----------
+        dstrain : array_like
+            Voigt strain increment (NTENS components, engineering shear).
+        out : tuple of ndarray, optional
+            (stress, ddsdde, statev) arrays to write the result into, for loops of many
+            trials: float64, contiguous, shapes (NTENS,), (NTENS, NTENS) in Fortran order
+            (``np.empty((n, n), order="F")``) and (NSTATV,), not the point's own arrays. No
+            array is made then (when the call is refused they hold the start state). Without
+            ``out`` the three are new arrays.
+
+        Returns
+        -------
+        stress, ddsdde, statev : ndarray
+            The new stress (tension positive), the consistent tangent and the state variables
+            (``out`` itself when given).
+        """
         if type(dstrain) is not _ndarray or dstrain.shape != self._shape:
             dstrain = self._dstrain(dstrain)
-        stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev, dstrain,
-                                                       self._props, self._info)
+        if out is None:
+            stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev, dstrain,
+                                                           self._props, self._info)
+            if status:
+                self._refused(status)
+            return stress, ddsdde, statev
+        stress, ddsdde, statev = out
+        if stress is self.stress or statev is self.statev:
+            raise ValueError("trial: out must not hold the point's own stress or statev")
+        try:
+            _nsub, status = _trial_into(self.stress, self.statev, dstrain, self._props,
+                                        self._info, stress, statev, ddsdde)
+        except (ValueError, TypeError) as err:
+            n = self.ntens
+            raise ValueError(f"trial: out must be float64 contiguous arrays (stress ({n},), "
+                             f"ddsdde ({n}, {n}) in Fortran order, statev "
+                             f"({self.statev.size},)): {err}") from None
         if status:
             self._refused(status)
-        return stress, ddsdde, statev
+        return out
 
     def _dstrain(self, dstrain) -> np.ndarray:
         """``dstrain`` as float64 NTENS-vector (ValueError for another shape)."""

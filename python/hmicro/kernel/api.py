@@ -17,7 +17,8 @@ from .._errors import error_class
 
 __all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
            "state_row", "state_info", "layout_of_props", "model_info", "models",
-           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "update",
+           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
+           "update",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
 
@@ -122,6 +123,11 @@ def extension_dir() -> Path:
 #: NTENS = 4 or 6, with NDI = 3 and NSHR = NTENS - 3. The compiled function itself, with no
 #: Python wrapper: it is the hot path of a material point.
 trial = _kernel.hm_trial
+
+#: :data:`trial` into the caller's arrays: ``trial_into(stress, statev, dstrain, props, info,
+#: stress_out, statev_out, ddsdde_out)`` returns (nsub, status); the three outputs (float64,
+#: contiguous, ``ddsdde_out`` Fortran-ordered NTENS x NTENS) are written, none is made.
+trial_into = _kernel.hm_trial_into
 
 
 def update(stress, statev, dstrain, props, ndi: int, nshr: int):
