@@ -20,26 +20,55 @@ subroutine hm_update(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprop
   call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
 end subroutine hm_update
 
-!> One UMAT call on copies of STRESS and STATEV, returned with DDSDDE (the point's arrays are
-!> left as they are): hm_update with the copies made by f2py, for MaterialPoint.trial/update.
-subroutine hm_trial(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprops, ndi, nshr, &
-                    nsub, status, info)
+!> One UMAT call from the state (stress0, statev0), which is left as it is: the new STRESS and
+!> STATEV come back as new arrays with DDSDDE. For MaterialPoint.trial/update, whose two
+!> layouts are NTENS = 4 (NDI = 3, NSHR = 1) and NTENS = 6 (NDI = 3, NSHR = 3): NSHR = NTENS - 3
+!> (the kernel refuses any other NTENS, HM_ERR_NTENS). The copies are made here and the details
+!> of a refusal go to the caller's buffer `info`, so that a call allocates only the three
+!> arrays it returns.
+subroutine hm_trial(stress0, statev0, dstran, props, info, ntens, nstatv, nprops, stress, &
+                    statev, ddsdde, nsub, status)
   use hm_kinds, only: wp
   use hm_umat, only: umat_core
   implicit none
-  integer, intent(in) :: ntens, nstatv, nprops, ndi, nshr
-  real(wp), intent(inout) :: stress(ntens)        !! STRESS, tension positive (a copy, returned)
-  !f2py intent(in, out, copy) stress
-  real(wp), intent(inout) :: statev(nstatv)       !! STATEV (a copy, returned)
-  !f2py intent(in, out, copy) statev
-  real(wp), intent(out) :: ddsdde(ntens, ntens)   !! DDSDDE
+  integer, intent(in) :: ntens, nstatv, nprops
+  real(wp), intent(in) :: stress0(ntens)          !! STRESS at the start, tension positive
+  real(wp), intent(in) :: statev0(nstatv)         !! STATEV at the start
   real(wp), intent(in) :: dstran(ntens)           !! DSTRAN, engineering shear
   real(wp), intent(in) :: props(nprops)           !! PROPS
+  real(wp), intent(inout) :: info(4)              !! details for hm_message (written)
+  real(wp), intent(out) :: stress(ntens)          !! new STRESS (STRESS0 when refused)
+  real(wp), intent(out) :: statev(nstatv)         !! new STATEV (STATEV0 when refused)
+  real(wp), intent(out) :: ddsdde(ntens, ntens)   !! DDSDDE
   integer, intent(out) :: nsub                    !! sub-increments used
   integer, intent(out) :: status                  !! HM_OK = 0 or an error code
-  real(wp), intent(out) :: info(4)                !! details for hm_message
-  call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
+  stress = stress0
+  statev = statev0
+  call umat_core(stress, statev, ddsdde, dstran, props, 3, ntens - 3, nsub, status, info)
 end subroutine hm_trial
+
+!> hm_trial into the caller's arrays (stress, statev, ddsdde: float64, contiguous, DDSDDE in
+!> Fortran order; not those of stress0 and statev0): no array is made, for loops of trials.
+subroutine hm_trial_into(stress0, statev0, dstran, props, info, stress, statev, ddsdde, ntens, &
+                         nstatv, nprops, nsub, status)
+  use hm_kinds, only: wp
+  use hm_umat, only: umat_core
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops
+  real(wp), intent(in) :: stress0(ntens)          !! STRESS at the start, tension positive
+  real(wp), intent(in) :: statev0(nstatv)         !! STATEV at the start
+  real(wp), intent(in) :: dstran(ntens)           !! DSTRAN, engineering shear
+  real(wp), intent(in) :: props(nprops)           !! PROPS
+  real(wp), intent(inout) :: info(4)              !! details for hm_message (written)
+  real(wp), intent(inout) :: stress(ntens)        !! new STRESS (STRESS0 when refused)
+  real(wp), intent(inout) :: statev(nstatv)       !! new STATEV (STATEV0 when refused)
+  real(wp), intent(inout) :: ddsdde(ntens, ntens) !! DDSDDE
+  integer, intent(out) :: nsub                    !! sub-increments used
+  integer, intent(out) :: status                  !! HM_OK = 0 or an error code
+  stress = stress0
+  statev = statev0
+  call umat_core(stress, statev, ddsdde, dstran, props, 3, ntens - 3, nsub, status, info)
+end subroutine hm_trial_into
 
 !> Message for a status code.
 subroutine hm_message(status, info, props, nprops, msg)
@@ -248,28 +277,33 @@ subroutine hm_md_fabric(props, statev, nprops, nstatv, ndir, n, w, g, gn, omega,
 end subroutine hm_md_fabric
 
 !> The increments of one mixed-control step (hm_pointdriver:mixed_step), for hmicro.driver.
+!> The record arrays are the caller's, written in place (records 1 .. nok only): Fortran-
+!> ordered views of the rows of row-major (n, ...) record arrays; rec_dd holds each DDSDDE
+!> transposed, i.e. the matrices themselves in a row-major (n, ntens, ntens) array.
 subroutine hm_mixed_step(props, nprops, ndi, nshr, ntens, nstatv, stress, statev, strain, ddsdde, &
                          eps0, eps_end, sig0, sig_end, ctl, ncd, nc, cmat, g, fa, fb, n, tol, &
-                         maxit, nh, rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, &
-                         status, info)
+                         maxit, ihead, nh, rec_stress, rec_strain, rec_dd, rec_head, rec_iter, &
+                         nok, status, info)
   use hm_kinds, only: wp
   use hm_pointdriver, only: mixed_step
   implicit none
   ! cmat and g have ncd >= 1 rows (f2py refuses empty arrays); the first nc are used
   integer, intent(in) :: nprops, ndi, nshr, ntens, nstatv, ncd, nc, n, maxit, nh
-  real(wp), intent(in) :: props(nprops)
-  real(wp), intent(inout) :: stress(ntens), statev(nstatv), strain(ntens), ddsdde(ntens, ntens)
-  real(wp), intent(in) :: eps0(ntens), eps_end(ntens), sig0(ntens), sig_end(ntens)
-  integer, intent(in) :: ctl(ntens)
-  real(wp), intent(in) :: cmat(ncd, ntens), g(ncd), fa, fb, tol
-  real(wp), intent(out) :: rec_stress(ntens, n), rec_strain(ntens, n), rec_dd(ntens, ntens, n)
-  real(wp), intent(out) :: rec_head(nh, n)
-  integer, intent(out) :: rec_iter(n), nok, status
-  real(wp), intent(out) :: info(4)
+  real(wp), intent(in) :: props(nprops)                                   !! PROPS
+  real(wp), intent(inout) :: stress(ntens), statev(nstatv), strain(ntens)  !! the point's state
+  real(wp), intent(inout) :: ddsdde(ntens, ntens)                         !! last DDSDDE
+  real(wp), intent(in) :: eps0(ntens), eps_end(ntens), sig0(ntens), sig_end(ntens) !! targets
+  integer, intent(in) :: ctl(ntens)                                       !! control codes
+  real(wp), intent(in) :: cmat(ncd, ntens), g(ncd), fa, fb, tol           !! constraints, tol
+  integer, intent(in) :: ihead(nh)                                        !! STATEV recorded
+  real(wp), intent(inout) :: rec_stress(ntens, n), rec_strain(ntens, n)   !! records
+  real(wp), intent(inout) :: rec_dd(ntens, ntens, n), rec_head(nh, n)     !! records
+  integer, intent(inout) :: rec_iter(n)                                   !! records
+  integer, intent(out) :: nok, status                                     !! done, status
+  real(wp), intent(out) :: info(4)                                        !! details
   call mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0, eps_end, sig0, sig_end, &
-                  ctl, cmat(1:nc, :), g(1:nc), fa, fb, n, tol, maxit, rec_stress, rec_strain, &
-                  rec_dd, rec_head, &
-                  rec_iter, nok, status, info)
+                  ctl, cmat(1:nc, :), g(1:nc), fa, fb, n, tol, maxit, ihead, rec_stress, &
+                  rec_strain, rec_dd, rec_head, rec_iter, nok, status, info)
 end subroutine hm_mixed_step
 
 !> Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal, ncoh > 1).
@@ -283,3 +317,4 @@ subroutine hm_state_name_coh(i, ndir, ncoh, name)
   character(len=80) :: desc
   call material_state_info(HMOD_ID, i, ndir, ncoh, name, unit, desc)
 end subroutine hm_state_name_coh
+

@@ -23,10 +23,12 @@ import csv
 import io
 import json
 import os
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from ..kernel.layouts import layout_of
 from ..materials.base import Material
 from .point import MaterialPoint
 
@@ -118,8 +120,15 @@ STATE_QUANTITIES = {
 def recorded_state(material) -> dict[str, str]:
     """The :data:`STATE_QUANTITIES` that ``material``'s STATEV layout holds, in the order of
     the Result's columns: quantity -> STATEV name."""
-    names = set(material.layout.statev_names)
-    return {q: n for q, n in STATE_QUANTITIES.items() if n in names}
+    return dict(_recorded_state(material.layout))
+
+
+@lru_cache(maxsize=64)
+def _recorded_state(layout) -> tuple[tuple[str, str], ...]:
+    """:func:`recorded_state` of a :class:`~hmicro.kernel.Layout` (the layouts are cached
+    objects: one look through the STATEV names per layout)."""
+    names = set(layout.statev_names)
+    return tuple((q, n) for q, n in STATE_QUANTITIES.items() if n in names)
 
 
 _RAW = {
@@ -176,13 +185,17 @@ class Result:
     def from_records(cls, material: Material, stress: np.ndarray, strain: np.ndarray,
                      ddsdde: np.ndarray, hdr: np.ndarray, step: np.ndarray, iters: np.ndarray,
                      cuts: np.ndarray, snaps: dict, meta: dict,
-                     tolerance: np.ndarray | None = None) -> "Result":
+                     tolerance: np.ndarray | None = None, *,
+                     props: np.ndarray | None = None) -> "Result":
         """A Result from the driver's record arrays (UMAT convention). ``hdr`` holds one
-        column per :func:`recorded_state` entry of ``material``, in that order."""
+        column per :func:`recorded_state` entry of ``material``, in that order. ``props``:
+        the material's PROPS vector when the caller has it at hand (it is otherwise rebuilt
+        from the material)."""
         e = -strain
         s = -stress
         meta = dict(meta)
-        state = {q: hdr[:, c] for c, q in enumerate(recorded_state(material))}
+        props = material.props if props is None else props
+        state = {q: hdr[:, c] for c, (q, _n) in enumerate(_recorded_state(layout_of(props)))}
         if stress.shape[1] == 6:
             meta["ntens"] = 6
             s3 = 0.5*(s[:, 1] + s[:, 2])
@@ -196,7 +209,7 @@ class Result:
                 "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
                 "stress": stress, "strain": strain, "ddsdde": ddsdde,
             }
-            return cls._finish(material, data, meta, snaps)
+            return cls._finish(material, props, data, meta, snaps)
         data = {
             "axial_strain": e[:, 0], "lateral_strain": e[:, 1], "shear_strain": e[:, 3],
             "volumetric_strain": e[:, 0] + e[:, 1],
@@ -207,13 +220,13 @@ class Result:
             "stress_tolerance": np.zeros(len(step)) if tolerance is None else tolerance,
             "stress": stress, "strain": strain, "ddsdde": ddsdde,
         }
-        return cls._finish(material, data, meta, snaps)
+        return cls._finish(material, props, data, meta, snaps)
 
     @classmethod
-    def _finish(cls, material, data, meta, snaps):
+    def _finish(cls, material, props, data, meta, snaps):
         meta.setdefault("stress_unit", "Pa")
         meta["material"] = {"class": type(material).__name__,
-                            "props": [float(x) for x in material.props],
+                            "props": [float(x) for x in props],
                             "prop_names": list(material.prop_names)}
         return cls(data, meta, snaps, material)
 

@@ -17,7 +17,8 @@ from .._errors import error_class
 
 __all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
            "state_row", "state_info", "layout_of_props", "model_info", "models",
-           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "update",
+           "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
+           "update",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
 
@@ -115,10 +116,18 @@ def extension_dir() -> Path:
     return Path(_kernel.__file__).resolve().parent
 
 
-def trial(stress, statev, dstrain, props, ndi: int, nshr: int):
-    """One UMAT call on copies of the state (``hm_trial``): (stress, statev, ddsdde, nsub,
-    status, info), new arrays; the arguments are left unchanged."""
-    return _kernel.hm_trial(stress, statev, dstrain, props, ndi, nshr)
+#: One UMAT call from a state that is left as it is (``hm_trial``, the entry of
+#: :class:`~hmicro.MaterialPoint`): ``trial(stress, statev, dstrain, props, info)`` returns
+#: (stress, statev, ddsdde, nsub, status), the first three new arrays; ``info`` (float64,
+#: 4 entries, the caller's buffer) receives the details of a refusal for :func:`check`.
+#: NTENS = 4 or 6, with NDI = 3 and NSHR = NTENS - 3. The compiled function itself, with no
+#: Python wrapper: it is the hot path of a material point.
+trial = _kernel.hm_trial
+
+#: :data:`trial` into the caller's arrays: ``trial_into(stress, statev, dstrain, props, info,
+#: stress_out, statev_out, ddsdde_out)`` returns (nsub, status); the three outputs (float64,
+#: contiguous, ``ddsdde_out`` Fortran-ordered NTENS x NTENS) are written, none is made.
+trial_into = _kernel.hm_trial_into
 
 
 def update(stress, statev, dstrain, props, ndi: int, nshr: int):
@@ -129,15 +138,21 @@ def update(stress, statev, dstrain, props, ndi: int, nshr: int):
 
 def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
                sig0, sig_end, codes, nc: int, cmat, g, fa: float, fb: float, n: int,
-               tol: float, max_iter: int, nhead: int):
-    """``m`` increments of a mixed-control step in the kernel's point driver
+               tol: float, max_iter: int, ihead, rec_stress, rec_strain, rec_dd, rec_head,
+               rec_iter):
+    """``n`` increments of a mixed-control step in the kernel's point driver
     (``hm_mixed_step``, fortran/driver/hm_pointdriver.f90). ``stress``, ``statev``, ``strain`` and
-    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment.
-    Returns (rec_stress, rec_strain, rec_dd, rec_head, rec_iter, nok, status, info), with
-    ``rec_head`` the first ``nhead`` STATEV entries after each increment."""
+    ``ddsdde`` (Fortran order) are updated in place up to the last converged increment, and
+    the records of the increments done are written in place: ``rec_stress``, ``rec_strain``
+    (ntens x n), ``rec_dd`` (ntens x ntens x n, each DDSDDE transposed), ``rec_head``
+    (STATEV at the 1-based indices ``ihead`` after each increment, len(ihead) x n) and
+    ``rec_iter`` (int32, n), all Fortran-ordered: views ``a[j:j + n].T`` of row-major record
+    arrays (n x ...), in which each DDSDDE then reads as itself. Only the records of the
+    increments done are written. Returns (nok, status, info)."""
     return _kernel.hm_mixed_step(props, ndi, nshr, stress, statev, strain, ddsdde, eps0,
-                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, n, tol,
-                                 max_iter, nhead)
+                                 eps_end, sig0, sig_end, codes, nc, cmat, g, fa, fb, tol,
+                                 max_iter, ihead, rec_stress, rec_strain, rec_dd, rec_head,
+                                 rec_iter, n=n)
 
 
 #: keys of :func:`hmodel_fabric`, in the kernel's order (``hm_fabric``)
