@@ -231,7 +231,9 @@ def call(path: str, stress, statev, dstran, props, ndi=3, nshr=None) -> Call:
         return Call(stress, statev, np.array(dd), int(status), np.array(info), None)
     if path == "f2py_trial":
         s_in, v_in = stress.copy(), statev.copy()
-        s, v, dd, _, status, info = _kernel.hm_trial(stress, statev, dstran, props, ndi, nshr)
+        assert (ndi, nshr) == (3, ntens - 3)   # hm_trial takes the layouts NTENS = 4 and 6
+        info = np.zeros(4)
+        s, v, dd, _, status = _kernel.hm_trial(stress, statev, dstran, props, info)
         # hm_trial works on copies: the caller's arrays are left as they are
         assert stress.tobytes() == s_in.tobytes() and statev.tobytes() == v_in.tobytes()
         return Call(np.array(s), np.array(v), np.array(dd), int(status), np.array(info), None)
