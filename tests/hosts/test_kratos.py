@@ -38,13 +38,14 @@ MICRO = hmicro.MicroDirectional.paper_table1(ndir=73)
 P = K.KRATOS_TO_UMAT
 
 
-def replay(mat, strain_kratos, ntens=6):
+def replay(mat, strain_kratos, ntens=6, header=False):
     """MaterialPoint (from P0) driven by the total strains of one integration point
-    (Kratos' order) -> stresses in Kratos' order."""
+    (Kratos' order) -> stresses in Kratos' order (and the STATEV header after each step)."""
     n = strain_kratos.shape[-1]
     mp = hmicro.MaterialPoint(mat, ntens=ntens)
+    nhead = len(mat.layout.header)
     prev = np.zeros(ntens)
-    out = []
+    out, heads = [], []
     for e in strain_kratos:
         e6 = np.zeros(ntens)
         if n == 4:
@@ -54,7 +55,8 @@ def replay(mat, strain_kratos, ntens=6):
         s, _ = mp.update(e6 - prev)
         prev = e6
         out.append(s[:4] if n == 4 else s[P])
-    return np.array(out)
+        heads.append(mp.statev[:nhead].copy())
+    return (np.array(out), np.array(heads)) if header else np.array(out)
 
 
 # ------------------------------------------------------------------------- problem 1 --
@@ -71,8 +73,12 @@ def test_single_element_2d(tmp_path, interface):
     np.testing.assert_allclose(r.strain[:, 0, 0], case["strain"], rtol=0, atol=1e-12)
     scale = np.abs(r.stress).max()
     for g in range(4):
-        ref = replay(TABLE2, r.strain[:, 0, g])
+        ref, head = replay(TABLE2, r.strain[:, 0, g], header=True)
         np.testing.assert_allclose(r.stress[:, 0, g], ref, rtol=0, atol=1e-6*scale)
+        # the STATEV header Kratos keeps (INIT, MODEL, NDIR, VOID_RATIO, FRAC_SLIDE, ...) is
+        # the kernel's on the same strains
+        np.testing.assert_allclose(r.statev[:, 0, g], head, rtol=1e-9, atol=1e-12)
+    assert np.all(r.statev[:, 0, :, 0] == 1.0) and np.all(r.statev[:, 0, :, 2] == TABLE2.ndir)
     # the path is not trivial: shear stress built up, the first call started from P0
     assert r.stress[-1, 0, 0, 3] > 0.2*TABLE2.p0
     assert r.stress[0, 0, 0, 0] < -TABLE2.p0

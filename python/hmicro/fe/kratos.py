@@ -472,7 +472,7 @@ def _child(folder: str) -> None:
     os.chdir(folder)
     case = json.loads(Path("case.json").read_text())
     nhead = int(case["record"].get("statev_head", 0))
-    statev_var = KM.KratosGlobals.GetVariable("STATE_VARIABLES")
+    head_vars = [KM.KratosGlobals.GetVariable(f"STATE_VARIABLE_{i}") for i in range(1, nhead + 1)]
     rec = dict(stage=[], time=[], displacement=[], reaction=[], stress=[], statev=[],
                iterations=[], strain=[])
     KM.Logger.GetDefaultOutput().SetSeverity(KM.Logger.Severity.WARNING)
@@ -499,9 +499,11 @@ def _child(folder: str) -> None:
                 st.append([list(v) for v in el.CalculateOnIntegrationPoints(
                     KM.CAUCHY_STRESS_VECTOR, info)])
                 if nhead:
-                    vals = el.CalculateOnIntegrationPoints(statev_var, info)
-                    sv.append([list(v)[:nhead] if len(v) >= nhead else [np.nan]*nhead
-                               for v in vals])
+                    # the header entries one by one (STATE_VARIABLE_i: the UMAT law's
+                    # GetValue of a double; its vector STATE_VARIABLES reads back as zeros
+                    # through the element)
+                    cols = [list(el.CalculateOnIntegrationPoints(v, info)) for v in head_vars]
+                    sv.append([list(row) for row in zip(*cols)])
             rec["stress"].append(np.array(st))
             rec["strain"].append(np.array(ep))
             rec["statev"].append(np.array(sv) if nhead else np.zeros((len(st), 0, 0)))
