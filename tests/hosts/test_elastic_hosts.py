@@ -26,9 +26,7 @@ in and out (Kratos' xy, yz, xz; OOFEM's 23, 13, 12) gives the same answer, becau
 with every permutation of the shear slots; that order is tested with the anisotropic
 microdirectional model in tests/test_kratos.py. D is symmetric, so a row/column-major
 confusion of DDSDDE is invisible too. The state header is checked where the host returns
-STATEV (CalculiX's SDV, OOFEM); Kratos' STATE_VARIABLES as hmicro.fe.kratos reads them back
-are zeros for every model (the UMAT does receive INIT = 1 after the first step), so nothing
-is asserted on them.
+STATEV (CalculiX's SDV, OOFEM, Kratos' STATE_VARIABLE_i).
 
 Tolerances. The kernel paths are one IEEE evaluation of the same formulas: an entry of
 -P0 + D de is a sum of at most 7 rounded terms, so the kernel's value and the reference
@@ -703,6 +701,7 @@ def test_kratos_umat_plane_strain_every_dof_prescribed(tmp_path):
     np.testing.assert_allclose(r.stress[:, 0], ref[:, None, :].repeat(4, 1), rtol=0,
                                atol=1e-9*MAT.p0)
     np.testing.assert_allclose(r.stress[-1, 0, :, 3], MAT.g*4e-3, rtol=1e-12)
+    np.testing.assert_array_equal(r.statev[:, 0], np.broadcast_to([1.0, 0.0, 0.0], (8, 4, 3)))
 
 
 @needs_kratos
