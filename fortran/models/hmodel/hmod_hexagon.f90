@@ -378,12 +378,15 @@ contains
 
   !> hex_solve for a batch of hexagons, with sensitivities with respect to (l1, l2) only
   !> (what one sub-increment needs). Written as branch-free passes that the compiler
-  !> vectorises: pass A evaluates Eq. 14 at alpha_old and takes a Newton step for every
-  !> hexagon; the hexagons with both contacts closed are packed together and pass B evaluates
-  !> again and takes the last step (TOL_QUAD); mechanisms get the closed form of open_hexagon.
-  !> Hexagons that leave this fast path (an open contact met on the way, a stick/slip kink
-  !> crossed, a large step, an opening angle where the side-force limit may bind) are solved
-  !> by hex_solve. The results are those of hex_solve to its convergence tolerance.
+  !> vectorises, on the runs of consecutive hexagons of one kind (the closed hexagons and the
+  !> mechanisms of a loading each fill a few arcs of directions), in place: no packing.
+  !> On a run of hexagons with both contacts closed, batch_first evaluates Eq. 14 at alpha_old
+  !> and takes a Newton step, then batch_newton evaluates again and takes the last step
+  !> (TOL_QUAD); the few whose step is still too large are packed and go round again. On a
+  !> run of mechanisms, batch_open gives the closed form of open_hexagon. Hexagons that leave
+  !> this fast path (an open contact met on the way, a stick/slip kink crossed, a large step,
+  !> an opening angle where the side-force limit may bind) are solved by hex_solve. The
+  !> results are those of hex_solve to its convergence tolerance.
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
                                   s1, s2, v, ds1, ds2, dv, ok)
     type(hex_params), intent(in) :: p     !! contact constants
@@ -398,35 +401,25 @@ contains
     real(wp), intent(out) :: s1(nk), s2(nk), v(nk)   !! Love moments and volume
     real(wp), intent(out) :: ds1(2, nk), ds2(2, nk), dv(2, nk)  !! their d / d(l1, l2)
     logical, intent(out) :: ok            !! false if some hexagon could not be solved
-    real(wp) :: d0, kn, kt, mu, hh
-    real(wp) :: inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, tt, lim, xi, dtx, f, fp, inv_fp
-    real(wp) :: delta, stp, cc, ss, inv2s, pd2b, pn1b, pn2b, ptb, fzb, daa, dab
-    real(wp) :: f2, q, e2, rr, rr2, m, sr, sidem
-    real(wp) :: bad(nk), mech(nk)
-    ! packed closed hexagons
-    real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk)
-    real(wp) :: pc(nk), ps(nk), pt(nk), preg(nk), ps1(nk), ps2(nk), pv(nk), pbad(nk)
-    real(wp) :: pds1(2, nk), pds2(2, nk), pdv(2, nk), pprev(nk), pretry(nk)
-    integer :: idx(nk), i, j, np, nr, pass
+    real(wp) :: e2, sidem
+    real(wp) :: bad(nk), mech(nk), dl(nk), prev(nk), retry(nk)
+    ! packed hexagons that take another Newton iteration
+    real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk), pprev(nk), pretry(nk)
+    real(wp) :: pc(nk), ps(nk), pt(nk), ps1(nk), ps2(nk), pv(nk), pbad(nk)
+    real(wp) :: pds1(2, nk), pds2(2, nk), pdv(2, nk)
+    integer :: preg(nk), idx(nk), i, j, np, nr, pass, a, b, ngood
     type(hex_result) :: r
     logical :: lok
 
-    d0 = p%d0
-    kn = p%kn
-    kt = p%kt
-    mu = p%mu
-    hh = 0.5_wp*p%h
     ok = .true.
     ! The side-force limit (module header) needs sin(alpha) < tan(phi_g) |cos(alpha)|. The fast
     ! path moves alpha by less than 0.05 rad + TOL_QUAD, over which sin - mu |cos| changes by
     ! at most sqrt(1 + mu^2) per radian: where it exceeds sidem at alpha_old the limit cannot
     ! bind, elsewhere (alpha near or below phi_g) hex_solve takes the hexagon. [choice: one
     ! compare per hexagon here; vectorising the limit cost 8 % on every hexagon]
-    sidem = 6.0e-2_wp*sqrt(1.0_wp + mu*mu)
+    sidem = 6.0e-2_wp*sqrt(1.0_wp + p%mu*p%mu)
 
-    ! Kinematic localisation (Eqs 9-10), integrated exactly over the step; then pass A:
-    ! Eq. 14 at alpha_old (delta = 0, no rotation needed) and one Newton step. Conditions are
-    ! kept as numbers (bad < 0 means fine) so that the loop has no branch.
+    ! Kinematic localisation (Eqs 9-10), integrated exactly over the step
     do i = 1, nk
       l1(i) = l1o(i)*exp_series(-en(i))
       l2(i) = l2o(i)*exp_series(-et(i))
@@ -445,13 +438,48 @@ contains
         end if
       end do
     end if
-    ! Mechanisms first (no Newton for them), then the others packed together.
     do i = 1, nk
-      mech(i) = l2(i)**2 + (l1(i) - d0)**2 - 4.0_wp*d0*d0     ! >= 0: a mechanism
+      mech(i) = l2(i)**2 + (l1(i) - p%d0)**2 - 4.0_wp*p%d0*p%d0     ! >= 0: a mechanism
     end do
+
+    ! The runs of closed hexagons (mech < 0) and of mechanisms, each solved in place.
+    a = 1
+    do while (a <= nk)
+      b = a
+      if (mech(a) < 0.0_wp) then
+        do while (b < nk)
+          if (.not. mech(b + 1) < 0.0_wp) exit
+          b = b + 1
+        end do
+        call batch_first(p, sidem, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
+                         dl(a:b), bad(a:b), ngood)
+        if (ngood > 0) then
+          prev(a:b) = dl(a:b)
+          call batch_newton(p, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
+                            dl(a:b), prev(a:b), c(a:b), s(a:b), t(a:b), reg(a:b), s1(a:b), &
+                            s2(a:b), v(a:b), ds1(:, a:b), ds2(:, a:b), dv(:, a:b), bad(a:b), &
+                            retry(a:b))
+        else
+          ! (large increments) every hexagon of the run goes to hex_solve
+          retry(a:b) = 1.0_wp
+        end if
+      else
+        do while (b < nk)
+          if (mech(b + 1) < 0.0_wp) exit
+          b = b + 1
+        end do
+        call batch_open(p, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), c(a:b), s(a:b), &
+                        t(a:b), reg(a:b), s1(a:b), s2(a:b), v(a:b), ds1(:, a:b), ds2(:, a:b), &
+                        dv(:, a:b), bad(a:b), retry(a:b))
+      end if
+      a = b + 1
+    end do
+
+    ! Another Newton iteration for the hexagons whose step was still too large (packed), up to
+    ! MAXPASS passes in all.
     np = 0
     do i = 1, nk
-      if (mech(i) < 0.0_wp) then
+      if (retry(i) < 0.0_wp) then
         np = np + 1
         idx(np) = i
         pl1(np) = l1(i)
@@ -459,204 +487,45 @@ contains
         pc0(np) = c0(i)
         ps0(np) = s0(i)
         pt0(np) = t0(i)
+        pdl(np) = dl(i)
+        pprev(np) = prev(i)
+        pbad(np) = -1.0_wp
       end if
     end do
-    do j = 1, np
-      inv_s = 1.0_wp/ps0(j)
-      d1 = 0.5_wp*pl2(j)*inv_s
-      d2 = pl1(j) - 2.0_wp*d1*pc0(j)
-      n1 = kn*(d0 - d1)
-      n2 = kn*(d0 - d2)
-      dd1 = -d1*pc0(j)*inv_s
-      dd2 = 2.0_wp*d1*inv_s
-      dn1 = -kn*dd1
-      dn2 = -kn*dd2
-      lim = mu*n1
-      m = 0.5_wp + sign(0.5_wp, lim - abs(pt0(j)))     ! 1 if the contact sticks, else 0
-      xi = sign(1.0_wp, pt0(j))
-      tt = m*pt0(j) + (1.0_wp - m)*xi*lim
-      dtx = m*kt*d1 + (1.0_wp - m)*xi*mu*dn1
-      f = n2 - n1*pc0(j) - tt*ps0(j)
-      fp = dn2 - dn1*pc0(j) + n1*ps0(j) - dtx*ps0(j) - tt*pc0(j)
-      pdl(j) = -f/fp
-      ! a hexagon whose side-force limit could bind on the fast path goes to hex_solve (see
-      ! sidem); the passes here know only the Coulomb limit
-      pbad(j) = max(d1 - d0, d2 - d0, fp, abs(pdl(j)) - 5.0e-2_wp, &
-                    sidem - (ps0(j) - mu*abs(pc0(j))))
-    end do
-    ! hexagons whose first evaluation is not usable go to hex_solve; the rest stay packed
-    bad = -1.0_wp
-    nr = 0
-    do j = 1, np
-      if (pbad(j) < 0.0_wp) then
-        nr = nr + 1
-        idx(nr) = idx(j)
-        pl1(nr) = pl1(j)
-        pl2(nr) = pl2(j)
-        pc0(nr) = pc0(j)
-        ps0(nr) = ps0(j)
-        pt0(nr) = pt0(j)
-        pdl(nr) = pdl(j)
-      else
-        bad(idx(j)) = 1.0_wp
-      end if
-    end do
-    np = nr
-
-    ! Pass B (packed, branch-free): evaluate at delta = dl, take the last step without a new
-    ! evaluation (TOL_QUAD, exact geometry at the new angle), sensitivities to (l1, l2).
-    ! Hexagons whose step is still too large for that go round again (a Newton iteration),
-    ! packed anew, up to MAXPASS times.
-    pprev(1:np) = pdl(1:np)
-    do pass = 1, MAXPASS
-    do j = 1, np
-      delta = pdl(j)
-      ! cos, sin of alpha_old + delta, series valid for |delta| < 5e-2 (error < 1e-20)
-      e2 = delta*delta
-      q = 1.0_wp - e2*(0.5_wp - e2*(1.0_wp/24.0_wp - e2*(1.0_wp/720.0_wp - e2*(1.0_wp/40320.0_wp))))
-      sr = delta*(1.0_wp - e2*(1.0_wp/6.0_wp - e2*(1.0_wp/120.0_wp - e2*(1.0_wp/5040.0_wp &
-           - e2*(1.0_wp/362880.0_wp)))))
-      cc = pc0(j)*q - ps0(j)*sr
-      ss = ps0(j)*q + pc0(j)*sr
-      inv_s = 1.0_wp/ss
-      d1 = 0.5_wp*pl2(j)*inv_s
-      d2 = pl1(j) - 2.0_wp*d1*cc
-      n1 = kn*(d0 - d1)
-      n2 = kn*(d0 - d2)
-      dd1 = -d1*cc*inv_s
-      dd2 = 2.0_wp*d1*inv_s
-      dn1 = -kn*dd1
-      dn2 = -kn*dd2
-      tt = pt0(j) + kt*d1*delta
-      lim = mu*n1
-      m = 0.5_wp + sign(0.5_wp, lim - abs(tt))
-      xi = sign(1.0_wp, tt)
-      q = m*tt + (1.0_wp - m)*xi*lim
-      dtx = m*kt*(d1 + delta*dd1) + (1.0_wp - m)*xi*mu*dn1
-      f = n2 - n1*cc - q*ss
-      fp = dn2 - dn1*cc + n1*ss - dtx*ss - q*cc
-      inv_fp = 1.0_wp/fp
-      stp = -f*inv_fp
-      rr2 = max(d1 - d0, d2 - d0, fp)              ! < 0: a valid evaluation
-      e2 = max(rr2, abs(stp) - TOL_QUAD, abs(stp)**3 - ERR_QUAD*pprev(j)**2)
-      ! another Newton iteration if the evaluation was valid but the step too large
-      pretry(j) = max(rr2, -e2, abs(delta + stp) - 5.0e-2_wp)
-      pprev(j) = stp
-      ! last step: exact geometry at alpha_old + delta + stp (rotation to second order)
-      delta = delta + stp
-      q = 0.5_wp*stp*stp
-      rr = cc
-      cc = cc - ss*stp - rr*q
-      ss = ss + rr*stp - ss*q
-      inv_s = 1.0_wp/ss
-      d1 = 0.5_wp*pl2(j)*inv_s
-      d2 = pl1(j) - 2.0_wp*d1*cc
-      n1 = kn*(d0 - d1)
-      n2 = kn*(d0 - d2)
-      tt = pt0(j) + kt*d1*delta
-      lim = mu*n1
-      q = m*tt + (1.0_wp - m)*xi*lim
-      ! the regime must be the same on both sides of the last step
-      pbad(j) = max(e2, d1 - d0, d2 - d0, (2.0_wp*m - 1.0_wp)*(abs(tt) - lim))
-      pc(j) = cc
-      ps(j) = ss
-      pt(j) = q
-      preg(j) = (1.0_wp - m)*xi
-      inv2s = 0.5_wp*inv_s
-      pd2b = -cc*inv_s
-      pn1b = -kn*inv2s
-      pn2b = -kn*pd2b
-      ptb = m*kt*delta*inv2s + (1.0_wp - m)*xi*mu*pn1b
-      fzb = pn2b - cc*pn1b - ss*ptb
-      daa = kn*inv_fp                 ! -(d f / d l1)/f', d f / d l1 = d N2 / d l1 = -kn
-      dab = -fzb*inv_fp
-      f2 = n1*ss - q*cc
-      ps1(j) = 2.0_wp*n2*pl1(j)
-      ps2(j) = 2.0_wp*f2*pl2(j)
-      pv(j) = hh*pl2(j)*(pl1(j) + d2)
-      pds1(1, j) = 2.0_wp*pl1(j)*(-kn + dn2*daa) + 2.0_wp*n2
-      pds1(2, j) = 2.0_wp*pl1(j)*(pn2b + dn2*dab)
-      pds2(1, j) = 2.0_wp*pl2(j)*(dn1*daa*ss - dtx*daa*cc + (n1*cc + q*ss)*daa)
-      pds2(2, j) = 2.0_wp*pl2(j)*((pn1b + dn1*dab)*ss - (ptb + dtx*dab)*cc &
-                   + (n1*cc + q*ss)*dab) + 2.0_wp*f2
-      pdv(1, j) = hh*pl2(j)*(2.0_wp + dd2*daa)
-      pdv(2, j) = hh*pl2(j)*(pd2b + dd2*dab) + hh*(pl1(j) + d2)
-    end do
-
-    ! Unpack the finished ones, pack those that go round again.
-    nr = 0
-    do j = 1, np
-      if (pretry(j) < 0.0_wp .and. pass < MAXPASS) then
-        nr = nr + 1
-        idx(nr) = idx(j)
-        pl1(nr) = pl1(j)
-        pl2(nr) = pl2(j)
-        pc0(nr) = pc0(j)
-        ps0(nr) = ps0(j)
-        pt0(nr) = pt0(j)
-        pdl(nr) = pdl(j) + pprev(j)
-        pprev(nr) = pprev(j)
-        cycle
-      end if
-      i = idx(j)
-      bad(i) = pbad(j)
-      c(i) = pc(j)
-      s(i) = ps(j)
-      t(i) = pt(j)
-      reg(i) = int(preg(j))
-      s1(i) = ps1(j)
-      s2(i) = ps2(j)
-      v(i) = pv(j)
-      ds1(:, i) = pds1(:, j)
-      ds2(:, i) = pds2(:, j)
-      dv(:, i) = pdv(:, j)
-    end do
-    np = nr
-    if (np == 0) exit
-    end do
-
-    ! Mechanisms (open_hexagon in closed form): alpha_old inside [alpha_b, alpha_a] keeps its
-    ! angle, below alpha_b it moves to alpha_b, above alpha_a to alpha_a; no force.
-    do i = 1, nk
-      if (mech(i) < 0.0_wp) cycle
-      inv_s = 1.0_wp/s0(i)
-      d1 = 0.5_wp*l2(i)*inv_s
-      d2 = l1(i) - 2.0_wp*d1*c0(i)
-      rr2 = l2(i)**2 + (l1(i) - d0)**2
-      bad(i) = -1.0_wp
-      if (d2 < d0) then
-        rr = sqrt(rr2)
-        cc = (l1(i) - d0)/rr
-        ss = l2(i)/rr
-        daa = -l2(i)/rr2
-        dab = (l1(i) - d0)/rr2
-      else if (d1 < d0) then
-        ss = 0.5_wp*l2(i)/d0
-        cc = sqrt(max(0.0_wp, 1.0_wp - ss*ss))
-        daa = 0.0_wp
-        dab = 0.5_wp/(d0*max(cc, tiny(1.0_wp)))
-        if (.not. (ss < 1.0_wp .and. cc > 0.0_wp)) bad(i) = 1.0_wp
-      else
-        cc = c0(i)
-        ss = s0(i)
-        daa = 0.0_wp
-        dab = 0.0_wp
-      end if
-      inv_s = 1.0_wp/ss
-      d1 = 0.5_wp*l2(i)*inv_s
-      d2 = l1(i) - 2.0_wp*d1*cc
-      dd2 = 2.0_wp*d1*inv_s
-      c(i) = cc
-      s(i) = ss
-      t(i) = 0.0_wp
-      reg(i) = REGIME_OPEN
-      s1(i) = 0.0_wp
-      s2(i) = 0.0_wp
-      ds1(:, i) = 0.0_wp
-      ds2(:, i) = 0.0_wp
-      v(i) = hh*l2(i)*(l1(i) + d2)
-      dv(1, i) = hh*l2(i)*(1.0_wp + dd2*daa) + hh*l2(i)
-      dv(2, i) = hh*l2(i)*(-cc*inv_s + dd2*dab) + hh*(l1(i) + d2)
+    do pass = 2, MAXPASS
+      if (np == 0) exit
+      call batch_newton(p, np, pl1, pl2, pc0, ps0, pt0, pdl, pprev, pc, ps, pt, preg, ps1, ps2, &
+                        pv, pds1, pds2, pdv, pbad, pretry)
+      ! unpack the finished ones, pack those that go round again
+      nr = 0
+      do j = 1, np
+        if (pretry(j) < 0.0_wp .and. pass < MAXPASS) then
+          nr = nr + 1
+          idx(nr) = idx(j)
+          pl1(nr) = pl1(j)
+          pl2(nr) = pl2(j)
+          pc0(nr) = pc0(j)
+          ps0(nr) = ps0(j)
+          pt0(nr) = pt0(j)
+          pdl(nr) = pdl(j)
+          pprev(nr) = pprev(j)
+          pbad(nr) = -1.0_wp
+          cycle
+        end if
+        i = idx(j)
+        bad(i) = pbad(j)
+        c(i) = pc(j)
+        s(i) = ps(j)
+        t(i) = pt(j)
+        reg(i) = preg(j)
+        s1(i) = ps1(j)
+        s2(i) = ps2(j)
+        v(i) = pv(j)
+        ds1(:, i) = pds1(:, j)
+        ds2(:, i) = pds2(:, j)
+        dv(:, i) = pdv(:, j)
+      end do
+      np = nr
     end do
 
     ! Hexagons off the fast path: the robust scalar solve.
@@ -680,6 +549,248 @@ contains
       dv(:, i) = r%dv(1:2)
     end do
   end subroutine hex_solve_batch
+
+  !> First pass of hex_solve_batch on n closed hexagons (branch-free): Eq. 14 at alpha_old
+  !> (delta = 0, no rotation needed) and one Newton step dl. Conditions are kept as numbers:
+  !> bad >= 0 where that evaluation is not usable (then dl = 0, and hex_solve takes the hexagon).
+  pure subroutine batch_first(p, sidem, n, l1, l2, c0, s0, t0, dl, bad, ngood)
+    type(hex_params), intent(in) :: p     !! contact constants
+    real(wp), intent(in) :: sidem         !! margin of the side-force limit (hex_solve_batch)
+    integer, intent(in) :: n              !! hexagons
+    real(wp), intent(in) :: l1(n), l2(n)  !! lengths at the end of the step (length)
+    real(wp), intent(in) :: c0(n), s0(n)  !! cos, sin of alpha_old (-)
+    real(wp), intent(in) :: t0(n)         !! T1 at the start of the step (force)
+    real(wp), intent(out) :: dl(n)        !! Newton step (rad)
+    real(wp), intent(out) :: bad(n)       !! >= 0: not on the fast path
+    integer, intent(out) :: ngood         !! hexagons still on the fast path
+    real(wp) :: d0, kn, kt, mu, inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, lim, m, xi, tt, dtx
+    real(wp) :: f, fp, stp, q
+    integer :: j
+    ngood = 0
+    d0 = p%d0
+    kn = p%kn
+    kt = p%kt
+    mu = p%mu
+    do j = 1, n
+      inv_s = 1.0_wp/s0(j)
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*c0(j)
+      n1 = kn*(d0 - d1)
+      n2 = kn*(d0 - d2)
+      dd1 = -d1*c0(j)*inv_s
+      dd2 = 2.0_wp*d1*inv_s
+      dn1 = -kn*dd1
+      dn2 = -kn*dd2
+      lim = mu*n1
+      m = 0.5_wp + sign(0.5_wp, lim - abs(t0(j)))     ! 1 if the contact sticks, else 0
+      xi = sign(1.0_wp, t0(j))
+      tt = m*t0(j) + (1.0_wp - m)*xi*lim
+      dtx = m*kt*d1 + (1.0_wp - m)*xi*mu*dn1
+      f = n2 - n1*c0(j) - tt*s0(j)
+      fp = dn2 - dn1*c0(j) + n1*s0(j) - dtx*s0(j) - tt*c0(j)
+      stp = -f/fp
+      ! a hexagon whose side-force limit could bind on the fast path goes to hex_solve (see
+      ! sidem); the passes here know only the Coulomb limit
+      q = max(d1 - d0, d2 - d0, fp, abs(stp) - 5.0e-2_wp, sidem - (s0(j) - mu*abs(c0(j))))
+      bad(j) = merge(-1.0_wp, 1.0_wp, q < 0.0_wp)
+      dl(j) = merge(stp, 0.0_wp, q < 0.0_wp)
+      ngood = ngood + merge(1, 0, q < 0.0_wp)
+    end do
+  end subroutine batch_first
+
+  !> One Newton pass of hex_solve_batch on n closed hexagons (branch-free): evaluate at
+  !> delta = dl, take the last step without a new evaluation (TOL_QUAD, exact geometry at the
+  !> new angle), sensitivities to (l1, l2). On return retry < 0 where the evaluation was valid
+  !> but the step too large for that: dl, prev are then the next iterate and this step (another
+  !> pass); bad >= 0 where the hexagon leaves the fast path. bad is read too: a hexagon that
+  !> comes in with bad >= 0 keeps it and is not retried.
+  pure subroutine batch_newton(p, n, l1, l2, c0, s0, t0, dl, prev, c, s, t, reg, s1, s2, v, &
+                               ds1, ds2, dv, bad, retry)
+    type(hex_params), intent(in) :: p     !! contact constants
+    integer, intent(in) :: n              !! hexagons
+    real(wp), intent(in) :: l1(n), l2(n)  !! lengths at the end of the step (length)
+    real(wp), intent(in) :: c0(n), s0(n)  !! cos, sin of alpha_old (-)
+    real(wp), intent(in) :: t0(n)         !! T1 at the start of the step (force)
+    real(wp), intent(inout) :: dl(n)      !! angle change evaluated; on return the next (rad)
+    real(wp), intent(inout) :: prev(n)    !! the previous Newton step; on return this one (rad)
+    real(wp), intent(out) :: c(n), s(n), t(n)  !! new cos, sin, T1
+    integer, intent(out) :: reg(n)        !! REGIME_* codes
+    real(wp), intent(out) :: s1(n), s2(n), v(n)   !! Love moments and volume
+    real(wp), intent(out) :: ds1(2, n), ds2(2, n), dv(2, n)  !! their d / d(l1, l2)
+    real(wp), intent(inout) :: bad(n)     !! >= 0: not on the fast path
+    real(wp), intent(out) :: retry(n)     !! < 0: another pass
+    real(wp) :: d0, kn, kt, mu, hh
+    real(wp) :: inv_s, d1, d2, n1, n2, dd1, dd2, dn1, dn2, tt, lim, xi, dtx, f, fp, inv_fp
+    real(wp) :: delta, stp, cc, ss, inv2s, pd2b, pn1b, pn2b, ptb, fzb, daa, dab
+    real(wp) :: f2, q, e2, rr, rr2, m, sr, bin
+    integer :: j
+    d0 = p%d0
+    kn = p%kn
+    kt = p%kt
+    mu = p%mu
+    hh = 0.5_wp*p%h
+    do j = 1, n
+      bin = bad(j)
+      delta = dl(j)
+      ! cos, sin of alpha_old + delta, series valid for |delta| < 5e-2 (error < 1e-20)
+      e2 = delta*delta
+      q = 1.0_wp - e2*(0.5_wp - e2*(1.0_wp/24.0_wp - e2*(1.0_wp/720.0_wp - e2*(1.0_wp/40320.0_wp))))
+      sr = delta*(1.0_wp - e2*(1.0_wp/6.0_wp - e2*(1.0_wp/120.0_wp - e2*(1.0_wp/5040.0_wp &
+           - e2*(1.0_wp/362880.0_wp)))))
+      cc = c0(j)*q - s0(j)*sr
+      ss = s0(j)*q + c0(j)*sr
+      inv_s = 1.0_wp/ss
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*cc
+      n1 = kn*(d0 - d1)
+      n2 = kn*(d0 - d2)
+      dd1 = -d1*cc*inv_s
+      dd2 = 2.0_wp*d1*inv_s
+      dn1 = -kn*dd1
+      dn2 = -kn*dd2
+      tt = t0(j) + kt*d1*delta
+      lim = mu*n1
+      m = 0.5_wp + sign(0.5_wp, lim - abs(tt))
+      xi = sign(1.0_wp, tt)
+      q = m*tt + (1.0_wp - m)*xi*lim
+      dtx = m*kt*(d1 + delta*dd1) + (1.0_wp - m)*xi*mu*dn1
+      f = n2 - n1*cc - q*ss
+      fp = dn2 - dn1*cc + n1*ss - dtx*ss - q*cc
+      inv_fp = 1.0_wp/fp
+      stp = -f*inv_fp
+      rr2 = max(d1 - d0, d2 - d0, fp)              ! < 0: a valid evaluation
+      e2 = max(rr2, abs(stp) - TOL_QUAD, abs(stp)**3 - ERR_QUAD*prev(j)**2)
+      ! another Newton iteration if the evaluation was valid but the step too large
+      retry(j) = max(rr2, -e2, abs(delta + stp) - 5.0e-2_wp, bin)
+      prev(j) = stp
+      ! last step: exact geometry at alpha_old + delta + stp (rotation to second order)
+      delta = delta + stp
+      dl(j) = delta
+      q = 0.5_wp*stp*stp
+      rr = cc
+      cc = cc - ss*stp - rr*q
+      ss = ss + rr*stp - ss*q
+      inv_s = 1.0_wp/ss
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*cc
+      n1 = kn*(d0 - d1)
+      n2 = kn*(d0 - d2)
+      tt = t0(j) + kt*d1*delta
+      lim = mu*n1
+      q = m*tt + (1.0_wp - m)*xi*lim
+      ! the regime must be the same on both sides of the last step
+      bad(j) = max(e2, d1 - d0, d2 - d0, (2.0_wp*m - 1.0_wp)*(abs(tt) - lim), bin)
+      c(j) = cc
+      s(j) = ss
+      t(j) = q
+      reg(j) = int((1.0_wp - m)*xi)
+      inv2s = 0.5_wp*inv_s
+      pd2b = -cc*inv_s
+      pn1b = -kn*inv2s
+      pn2b = -kn*pd2b
+      ptb = m*kt*delta*inv2s + (1.0_wp - m)*xi*mu*pn1b
+      fzb = pn2b - cc*pn1b - ss*ptb
+      daa = kn*inv_fp                 ! -(d f / d l1)/f', d f / d l1 = d N2 / d l1 = -kn
+      dab = -fzb*inv_fp
+      f2 = n1*ss - q*cc
+      s1(j) = 2.0_wp*n2*l1(j)
+      s2(j) = 2.0_wp*f2*l2(j)
+      v(j) = hh*l2(j)*(l1(j) + d2)
+      ds1(1, j) = 2.0_wp*l1(j)*(-kn + dn2*daa) + 2.0_wp*n2
+      ds1(2, j) = 2.0_wp*l1(j)*(pn2b + dn2*dab)
+      ds2(1, j) = 2.0_wp*l2(j)*(dn1*daa*ss - dtx*daa*cc + (n1*cc + q*ss)*daa)
+      ds2(2, j) = 2.0_wp*l2(j)*((pn1b + dn1*dab)*ss - (ptb + dtx*dab)*cc &
+                  + (n1*cc + q*ss)*dab) + 2.0_wp*f2
+      dv(1, j) = hh*l2(j)*(2.0_wp + dd2*daa)
+      dv(2, j) = hh*l2(j)*(pd2b + dd2*dab) + hh*(l1(j) + d2)
+    end do
+  end subroutine batch_newton
+
+  !> The mechanisms of hex_solve_batch (open_hexagon in closed form, branch-free): alpha_old
+  !> inside [alpha_b, alpha_a] keeps its angle, above alpha_a it moves to alpha_a; no force.
+  !> The few below alpha_b (they move to alpha_b) are done after, one by one. bad >= 0 where
+  !> alpha_a is not defined (hex_solve takes the hexagon); retry = 1 (no Newton pass).
+  pure subroutine batch_open(p, n, l1, l2, c0, s0, c, s, t, reg, s1, s2, v, ds1, ds2, dv, bad, &
+                             retry)
+    type(hex_params), intent(in) :: p     !! contact constants
+    integer, intent(in) :: n              !! hexagons
+    real(wp), intent(in) :: l1(n), l2(n)  !! lengths at the end of the step (length)
+    real(wp), intent(in) :: c0(n), s0(n)  !! cos, sin of alpha_old (-)
+    real(wp), intent(out) :: c(n), s(n), t(n)  !! new cos, sin, T1
+    integer, intent(out) :: reg(n)        !! REGIME_OPEN
+    real(wp), intent(out) :: s1(n), s2(n), v(n)   !! Love moments (zero) and volume
+    real(wp), intent(out) :: ds1(2, n), ds2(2, n), dv(2, n)  !! their d / d(l1, l2)
+    real(wp), intent(out) :: bad(n)       !! >= 0: not on the fast path
+    real(wp), intent(out) :: retry(n)     !! 1: no Newton pass
+    real(wp) :: d0, hh, inv_s, d1, d2, rr, rr2, cc, ss, daa, dab, dd2, ssa, cca, daba, bada, ma
+    real(wp) :: below(n)
+    integer :: j
+    logical :: at_a
+    d0 = p%d0
+    hh = 0.5_wp*p%h
+    do j = 1, n
+      inv_s = 1.0_wp/s0(j)
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*c0(j)
+      below(j) = merge(1.0_wp, -1.0_wp, d2 < d0)
+      ! above alpha_a (contact 1 would overlap): to alpha_a, where it just touches
+      at_a = d1 < d0
+      ssa = 0.5_wp*l2(j)/d0
+      cca = sqrt(max(0.0_wp, 1.0_wp - ssa*ssa))
+      daba = 0.5_wp/(d0*max(cca, tiny(1.0_wp)))
+      ! (alpha_a undefined: hex_solve; the hexagons below alpha_b are set again below)
+      bada = merge(-1.0_wp, 1.0_wp, ssa < 1.0_wp)
+      bada = merge(bada, 1.0_wp, cca > 0.0_wp)
+      bad(j) = merge(bada, -1.0_wp, at_a)
+      ! chosen by a factor 1 or 0, exactly (a merge, or a factor from one, lets the compiler
+      ! move the divisions under a condition, and then the loop is not vectorised); ma = 1
+      ! where d1 < d0 (d0 - d1, if positive, is a multiple of the spacing of doubles near d0,
+      ! far above tiny)
+      ma = 0.5_wp + sign(0.5_wp, (d0 - d1) - tiny(1.0_wp))
+      cc = ma*cca + (1.0_wp - ma)*c0(j)
+      ss = ma*ssa + (1.0_wp - ma)*s0(j)
+      dab = ma*daba
+      inv_s = ma*(1.0_wp/ssa) + (1.0_wp - ma)*inv_s
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*cc
+      dd2 = 2.0_wp*d1*inv_s
+      c(j) = cc
+      s(j) = ss
+      t(j) = 0.0_wp
+      reg(j) = REGIME_OPEN
+      s1(j) = 0.0_wp
+      s2(j) = 0.0_wp
+      ds1(1, j) = 0.0_wp
+      ds1(2, j) = 0.0_wp
+      ds2(1, j) = 0.0_wp
+      ds2(2, j) = 0.0_wp
+      retry(j) = 1.0_wp
+      v(j) = hh*l2(j)*(l1(j) + d2)
+      ! (daa = 0: hh l2 (1 + dd2 daa) = hh l2)
+      dv(1, j) = hh*l2(j) + hh*l2(j)
+      dv(2, j) = hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)
+    end do
+    ! below alpha_b (contact 2 would overlap): to alpha_b, where it just touches
+    do j = 1, n
+      if (below(j) < 0.0_wp) cycle
+      rr2 = l2(j)**2 + (l1(j) - d0)**2
+      rr = sqrt(rr2)
+      cc = (l1(j) - d0)/rr
+      ss = l2(j)/rr
+      daa = -l2(j)/rr2
+      dab = (l1(j) - d0)/rr2
+      bad(j) = -1.0_wp
+      inv_s = 1.0_wp/ss
+      d1 = 0.5_wp*l2(j)*inv_s
+      d2 = l1(j) - 2.0_wp*d1*cc
+      dd2 = 2.0_wp*d1*inv_s
+      c(j) = cc
+      s(j) = ss
+      v(j) = hh*l2(j)*(l1(j) + d2)
+      dv(1, j) = hh*l2(j)*(1.0_wp + dd2*daa) + hh*l2(j)
+      dv(2, j) = hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)
+    end do
+  end subroutine batch_open
 
   !> hex_solve where contact 2 opens (module header). f(alpha_b) > 0 at the angle alpha_b where
   !> contact 2 just touches (N2 = 0) means that the tangential force of contact 1 there is below
