@@ -401,7 +401,7 @@ contains
     real(wp), intent(out) :: s1(nk), s2(nk), v(nk)   !! Love moments and volume
     real(wp), intent(out) :: ds1(2, nk), ds2(2, nk), dv(2, nk)  !! their d / d(l1, l2)
     logical, intent(out) :: ok            !! false if some hexagon could not be solved
-    real(wp) :: e2, sidem
+    real(wp) :: sidem
     real(wp) :: bad(nk), mech(nk), dl(nk), prev(nk), retry(nk)
     ! packed hexagons that take another Newton iteration
     real(wp) :: pl1(nk), pl2(nk), pc0(nk), ps0(nk), pt0(nk), pdl(nk), pprev(nk), pretry(nk)
@@ -425,12 +425,12 @@ contains
       l2(i) = l2o(i)*exp_series(-et(i))
     end do
     ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
-    ! batch-wide check (a vectorised maximum)
-    e2 = 0.0_wp
+    ! batch-wide check (a vectorised count)
+    nr = 0
     do i = 1, nk
-      e2 = max(e2, abs(en(i)), abs(et(i)))
+      nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
     end do
-    if (e2 >= 1.0e-2_wp) then
+    if (nr > 0) then
       do i = 1, nk
         if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
           l1(i) = l1o(i)*exp(-en(i))
@@ -476,8 +476,14 @@ contains
     end do
 
     ! Another Newton iteration for the hexagons whose step was still too large (packed), up to
-    ! MAXPASS passes in all.
+    ! MAXPASS passes in all (the loops over the batch only where there is one: counts first,
+    ! vectorised).
+    nr = 0
+    do i = 1, nk
+      nr = nr + merge(1, 0, retry(i) < 0.0_wp)
+    end do
     np = 0
+    if (nr > 0) then
     do i = 1, nk
       if (retry(i) < 0.0_wp) then
         np = np + 1
@@ -492,6 +498,7 @@ contains
         pbad(np) = -1.0_wp
       end if
     end do
+    end if
     do pass = 2, MAXPASS
       if (np == 0) exit
       call batch_newton(p, np, pl1, pl2, pc0, ps0, pt0, pdl, pprev, pc, ps, pt, preg, ps1, ps2, &
@@ -529,6 +536,11 @@ contains
     end do
 
     ! Hexagons off the fast path: the robust scalar solve.
+    nr = 0
+    do i = 1, nk
+      nr = nr + merge(0, 1, bad(i) < 0.0_wp)
+    end do
+    if (nr == 0) return
     do i = 1, nk
       if (bad(i) < 0.0_wp) cycle
       call hex_solve(p, l1(i), l2(i), c0(i), s0(i), t0(i), r, lok)
