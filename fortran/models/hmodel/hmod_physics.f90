@@ -1023,6 +1023,8 @@ contains
   !> d(v s1, v s2, v)/d(en, et) of each hexagon. Two loops, each with few enough running sums
   !> to stay in registers: the sums are local scalars inside the loops (the dummies zs, zt
   !> would be loaded and stored at every hexagon), each taking its terms in direction order.
+  !> The second loop skips the hexagons whose Love moments do not change with the strain (the
+  !> open ones: their terms are zero).
   pure subroutine love_chunk(zs, zt, nk, w, p1, p2, p3, s1, s2, v, a1e, a1t, a2e, a2t, ave, avt)
     real(wp), intent(inout) :: zs(9), zt(13)        !! running sums
     integer, intent(in) :: nk                       !! hexagons in the batch
@@ -1032,7 +1034,7 @@ contains
     real(wp), intent(in) :: a1e(nk), a1t(nk), a2e(nk), a2t(nk), ave(nk), avt(nk)  !! their d/d(en, et)
     real(wp) :: x, y, b, wk, q1, q2, q3
     real(wp) :: z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13
-    integer :: k
+    integer :: k, j, nl, idx(nk + 1), live(nk)
     z1 = zs(1); z2 = zs(2); z3 = zs(3); z4 = zs(4); z5 = zs(5)
     z6 = zs(6); z7 = zs(7); z8 = zs(8); z9 = zs(9)
     do k = 1, nk
@@ -1050,9 +1052,20 @@ contains
       z9 = z9 + wk*avt(k)
     end do
     zs = [z1, z2, z3, z4, z5, z6, z7, z8, z9]
+    ! the hexagons whose Love moments change with the strain, in direction order (a sum of
+    ! magnitudes of finite numbers is zero only if each is)
+    do k = 1, nk
+      live(k) = merge(1, 0, (abs(a1e(k)) + abs(a1t(k))) + (abs(a2e(k)) + abs(a2t(k))) > 0.0_wp)
+    end do
+    nl = 0
+    do k = 1, nk
+      idx(nl + 1) = k
+      nl = nl + live(k)
+    end do
     z1 = zt(1); z2 = zt(2); z3 = zt(3); z4 = zt(4); z5 = zt(5); z6 = zt(6); z7 = zt(7)
     z8 = zt(8); z9 = zt(9); z10 = zt(10); z11 = zt(11); z12 = zt(12); z13 = zt(13)
-    do k = 1, nk
+    do j = 1, nl
+      k = idx(j)
       wk = w(k)
       q1 = p1(k)
       q2 = p2(k)
