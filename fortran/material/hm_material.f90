@@ -47,6 +47,16 @@ contains
     integer, intent(out) :: id         !! model id (-1 if unknown)
     integer, intent(out) :: status     !! HM_OK, HM_ERR_NPROPS or HM_ERR_BAD_MODEL
     class(material_model), allocatable :: m
+    call model_of(props, id, status, m)
+  end subroutine model_id_of
+
+  !> model_id_of, and the model itself (allocated once: the registry's one allocation of a
+  !> call; unallocated unless status is HM_OK).
+  pure subroutine model_of(props, id, status, m)
+    real(wp), intent(in) :: props(:)   !! PROPS as given by the host
+    integer, intent(out) :: id         !! model id (-1 if unknown)
+    integer, intent(out) :: status     !! HM_OK, HM_ERR_NPROPS or HM_ERR_BAD_MODEL
+    class(material_model), allocatable, intent(inout) :: m  !! the model (unallocated on entry)
     id = -1
     if (size(props) < 1) then
       status = HM_ERR_NPROPS
@@ -59,7 +69,7 @@ contains
     if (.not. allocated(m)) return
     id = nint(props(1))
     status = HM_OK
-  end subroutine model_id_of
+  end subroutine model_of
 
   !> Id, title and sizes of model `id` (id = -1 in the result when there is no such model).
   pure function material_info(id) result(mi)
@@ -111,9 +121,8 @@ contains
     nstatv = 0
     ndir = 0
     ncoh = 1
-    call bad_model(props, id, status, info)
+    call bad_model(props, id, status, info, m)
     if (status /= HM_OK) return
-    call model_for(id, m)
     call m%check_props(props, nstatv, ndir, ncoh, status, info)
   end subroutine material_layout
 
@@ -166,21 +175,19 @@ contains
     ddsdde = 0.0_wp
     nsub = 0
     s0 = sig
-    call bad_model(props, id, status, info)
-    if (status == HM_OK) then
-      call model_for(id, m)
-      call m%update(props, statev, sig, deps, ddsdde, nsub, status, info, s0)
-    end if
+    call bad_model(props, id, status, info, m)
+    if (status == HM_OK) call m%update(props, statev, sig, deps, ddsdde, nsub, status, info, s0)
     if (present(sig_start)) sig_start = s0
   end subroutine material_update
 
-  !> The model id of PROPS, or a refusal with its details.
-  pure subroutine bad_model(props, id, status, info)
+  !> The model of PROPS and its id, or a refusal with its details.
+  pure subroutine bad_model(props, id, status, info, m)
     real(wp), intent(in) :: props(:)   !! PROPS
     integer, intent(out) :: id         !! model id (-1 if unknown)
     integer, intent(out) :: status     !! HM_OK, HM_ERR_NPROPS or HM_ERR_BAD_MODEL
     real(wp), intent(out) :: info(4)   !! details for the message
-    call model_id_of(props, id, status)
+    class(material_model), allocatable, intent(inout) :: m  !! the model (if HM_OK)
+    call model_of(props, id, status, m)
     info = 0.0_wp
     if (status == HM_ERR_NPROPS) info(2) = 1.0_wp
     if (status == HM_ERR_BAD_MODEL) info(1) = props(1)
