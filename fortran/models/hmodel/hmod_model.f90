@@ -116,7 +116,8 @@ contains
     need = hmod_nstatv(par%ndir, par%ncoh)
     d2 = deps([1, 2, 4])
     emax = 0.0_wp
-    if (all(finite(deps))) then
+    ! (finite() written out: it is not inlined across modules, and this runs on every call)
+    if (all(abs(deps) <= huge(deps))) then
       scale = maxval(abs(d2))
       if (size(statev) >= need .and. &
           max(abs(deps(3)), abs(deps(5)), abs(deps(6))) > OOP_TOL*scale + 1.0e-300_wp) then
