@@ -1037,6 +1037,8 @@ contains
     integer :: k, j, nl, idx(nk + 1), live(nk)
     z1 = zs(1); z2 = zs(2); z3 = zs(3); z4 = zs(4); z5 = zs(5)
     z6 = zs(6); z7 = zs(7); z8 = zs(8); z9 = zs(9)
+    ! (not vectorised: the compiler's in-order vector sums cost 4.5 % of a call more here)
+!GCC$ novector
     do k = 1, nk
       wk = w(k)
       x = wk*(s1(k) - s2(k))
