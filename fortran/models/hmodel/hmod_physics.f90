@@ -1023,8 +1023,9 @@ contains
   !> d(v s1, v s2, v)/d(en, et) of each hexagon. Two loops, each with few enough running sums
   !> to stay in registers: the sums are local scalars inside the loops (the dummies zs, zt
   !> would be loaded and stored at every hexagon), each taking its terms in direction order.
-  !> The second loop skips the hexagons whose Love moments do not change with the strain (the
-  !> open ones: their terms are zero).
+  !> The volume sums take every hexagon; the stress and tangent sums (second loop) skip those
+  !> that carry no force and whose Love moments do not change with the strain (the open ones:
+  !> their terms are exact zeros).
   pure subroutine love_chunk(zs, zt, nk, w, p1, p2, p3, s1, s2, v, a1e, a1t, a2e, a2t, ave, avt)
     real(wp), intent(inout) :: zs(9), zt(13)        !! running sums
     integer, intent(in) :: nk                       !! hexagons in the batch
@@ -1033,37 +1034,34 @@ contains
     real(wp), intent(in) :: s1(nk), s2(nk), v(nk)   !! Love moments v s1, v s2 and volumes
     real(wp), intent(in) :: a1e(nk), a1t(nk), a2e(nk), a2t(nk), ave(nk), avt(nk)  !! their d/d(en, et)
     real(wp) :: x, y, b, wk, q1, q2, q3
-    real(wp) :: z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13
+    real(wp) :: z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13, u1, u2, u3, u4
     integer :: k, j, nl, idx(nk + 1), live(nk)
-    z1 = zs(1); z2 = zs(2); z3 = zs(3); z4 = zs(4); z5 = zs(5)
-    z6 = zs(6); z7 = zs(7); z8 = zs(8); z9 = zs(9)
-    ! (not vectorised: the compiler's in-order vector sums cost 4.5 % of a call more here)
-!GCC$ novector
+    ! the hexagons that carry force or whose Love moments change with the strain, in direction
+    ! order (a sum of magnitudes of finite numbers is zero only if each is): the others add
+    ! exact zeros to every sum but those of the volume
     do k = 1, nk
-      wk = w(k)
-      x = wk*(s1(k) - s2(k))
-      y = wk*(ave(k) - avt(k))
-      z1 = z1 + x*p1(k)
-      z2 = z2 + x*p2(k)
-      z3 = z3 + x*p3(k)
-      z4 = z4 + wk*s2(k)
-      z5 = z5 + wk*v(k)
-      z6 = z6 + y*p1(k)
-      z7 = z7 + y*p2(k)
-      z8 = z8 + y*p3(k)
-      z9 = z9 + wk*avt(k)
-    end do
-    zs = [z1, z2, z3, z4, z5, z6, z7, z8, z9]
-    ! the hexagons whose Love moments change with the strain, in direction order (a sum of
-    ! magnitudes of finite numbers is zero only if each is)
-    do k = 1, nk
-      live(k) = merge(1, 0, (abs(a1e(k)) + abs(a1t(k))) + (abs(a2e(k)) + abs(a2t(k))) > 0.0_wp)
+      live(k) = merge(1, 0, ((abs(s1(k)) + abs(s2(k))) + (abs(a1e(k)) + abs(a1t(k)))) &
+                      + (abs(a2e(k)) + abs(a2t(k))) > 0.0_wp)
     end do
     nl = 0
     do k = 1, nk
       idx(nl + 1) = k
       nl = nl + live(k)
     end do
+    z5 = zs(5); z6 = zs(6); z7 = zs(7); z8 = zs(8); z9 = zs(9)
+    ! (not vectorised: the compiler's in-order vector sums cost 4.5 % of a call more here)
+!GCC$ novector
+    do k = 1, nk
+      wk = w(k)
+      y = wk*(ave(k) - avt(k))
+      z5 = z5 + wk*v(k)
+      z6 = z6 + y*p1(k)
+      z7 = z7 + y*p2(k)
+      z8 = z8 + y*p3(k)
+      z9 = z9 + wk*avt(k)
+    end do
+    zs(5:9) = [z5, z6, z7, z8, z9]
+    u1 = zs(1); u2 = zs(2); u3 = zs(3); u4 = zs(4)
     z1 = zt(1); z2 = zt(2); z3 = zt(3); z4 = zt(4); z5 = zt(5); z6 = zt(6); z7 = zt(7)
     z8 = zt(8); z9 = zt(9); z10 = zt(10); z11 = zt(11); z12 = zt(12); z13 = zt(13)
     do j = 1, nl
@@ -1072,6 +1070,11 @@ contains
       q1 = p1(k)
       q2 = p2(k)
       q3 = p3(k)
+      x = wk*(s1(k) - s2(k))
+      u1 = u1 + x*q1
+      u2 = u2 + x*q2
+      u3 = u3 + x*q3
+      u4 = u4 + wk*s2(k)
       b = wk*(a1e(k) - a1t(k) - a2e(k) + a2t(k))
       x = wk*(a1t(k) - a2t(k))
       y = wk*(a2e(k) - a2t(k))
@@ -1089,6 +1092,7 @@ contains
       z12 = z12 + y*q3
       z13 = z13 + wk*a2t(k)
     end do
+    zs(1:4) = [u1, u2, u3, u4]
     zt = [z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13]
   end subroutine love_chunk
 
