@@ -749,7 +749,9 @@ contains
       at_a = d1 < d0
       ssa = 0.5_wp*l2(j)/d0
       cca = sqrt(max(0.0_wp, 1.0_wp - ssa*ssa))
-      daba = 0.5_wp/(d0*max(cca, tiny(1.0_wp)))
+      ! (where alpha_a is defined, ssa < 1 and cca >= 1.49e-8: the bound 1e-8 changes nothing
+      ! there and keeps daba finite elsewhere, where it is multiplied by 0 below)
+      daba = 0.5_wp/(d0*max(cca, 1.0e-8_wp))
       ! (alpha_a undefined: hex_solve; the hexagons below alpha_b are set again below)
       bada = merge(-1.0_wp, 1.0_wp, ssa < 1.0_wp)
       bada = merge(bada, 1.0_wp, cca > 0.0_wp)

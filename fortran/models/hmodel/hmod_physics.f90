@@ -1037,11 +1037,11 @@ contains
     real(wp) :: z1, z2, z3, z4, z5, z6, z7, z8, z9, z10, z11, z12, z13, u1, u2, u3, u4
     integer :: k, j, nl, idx(nk + 1), live(nk)
     ! the hexagons that carry force or whose Love moments change with the strain, in direction
-    ! order (a sum of magnitudes of finite numbers is zero only if each is): the others add
-    ! exact zeros to every sum but those of the volume
+    ! order (a sum of magnitudes is zero only if each is; NaN or Inf keeps the hexagon, so that
+    ! the final check sees it): the others add exact zeros to every sum but those of the volume
     do k = 1, nk
-      live(k) = merge(1, 0, ((abs(s1(k)) + abs(s2(k))) + (abs(a1e(k)) + abs(a1t(k)))) &
-                      + (abs(a2e(k)) + abs(a2t(k))) > 0.0_wp)
+      live(k) = merge(0, 1, ((abs(s1(k)) + abs(s2(k))) + (abs(a1e(k)) + abs(a1t(k)))) &
+                      + (abs(a2e(k)) + abs(a2t(k))) == 0.0_wp)
     end do
     nl = 0
     do k = 1, nk
