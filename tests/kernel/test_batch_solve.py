@@ -53,3 +53,30 @@ def test_batch_and_scalar_hexagon_solves_agree(size):
     for rows in ((7, 9), (9, 11), (11, 13)):
         a, b = rb[rows[0]:rows[1]], rs[rows[0]:rows[1]]
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-6*np.max(np.abs(b)))
+
+
+def test_wide_open_hexagons_stay_finite_in_the_batch():
+    """Open hexagons at least twice the grain diameter wide (l2 >= 2 d0: both contacts far
+    open, as in the dilating zone of a footing) are solved by the batch as by the scalar solve:
+    finite results, the same angle (1e-14), zero forces, the same volume (1e-13). (The batch's
+    vectorised open-hexagon pass once computed an angle term for every lane that overflowed to
+    0 * Inf = NaN there, refusing whole FE increments.)"""
+    mat = hmicro.HModel.paper_table2(ndir=36)
+    d0 = 2*mat.rg
+    alpha = np.radians(np.repeat([35.0, 50.0, 65.0], 5))
+    width = np.tile([2.0, 2.2, 3.0, 5.0, 20.0], 3)*d0
+    c0, s0 = np.cos(alpha), np.sin(alpha)
+    l2 = width
+    l1 = 2*(l2/(2*s0))*c0 + 1.5*d0          # d2 = 1.5 d0: contact 2 open too
+    t0 = np.zeros_like(l1)
+    rng = np.random.default_rng(7)
+    en, et = 1e-4*rng.uniform(-1, 1, l1.size), 1e-4*rng.uniform(-1, 1, l1.size)
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(mat.phi_g)),
+                                              d0, d0, en, et, l1, l2, c0, s0, t0)
+    assert okb == 1 and oks == 1
+    assert np.all(np.isfinite(rb)) and np.all(np.isfinite(rs))
+    np.testing.assert_array_equal(rb[3], rs[3])
+    assert np.all(rs[3] == 2), rs[3]                      # open
+    np.testing.assert_allclose(rb[0:2], rs[0:2], rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(rb[4:6], 0.0)
+    np.testing.assert_allclose(rb[6], rs[6], rtol=1e-13)
