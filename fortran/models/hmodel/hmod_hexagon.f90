@@ -735,10 +735,11 @@ contains
     real(wp), intent(out) :: bad(n)       !! >= 0: not on the fast path
     real(wp), intent(out) :: retry(n)     !! 1: no Newton pass
     real(wp) :: d0, hh, inv_s, d1, d2, rr, rr2, cc, ss, daa, dab, dd2, ssa, cca, daba, bada, ma
-    real(wp) :: below(n)
+    real(wp) :: below(n), h0, cm, rsc
     integer :: j
     logical :: at_a
     d0 = p%d0
+    h0 = 0.5_wp/d0
     hh = 0.5_wp*p%h
     do j = 1, n
       inv_s = 1.0_wp/s0(j)
@@ -747,11 +748,14 @@ contains
       below(j) = merge(1.0_wp, -1.0_wp, d2 < d0)
       ! above alpha_a (contact 1 would overlap): to alpha_a, where it just touches
       at_a = d1 < d0
-      ssa = 0.5_wp*l2(j)/d0
+      ssa = l2(j)*h0
       cca = sqrt(max(0.0_wp, 1.0_wp - ssa*ssa))
       ! (where alpha_a is defined, ssa < 1 and cca >= 1.49e-8: the bound 1e-8 changes nothing
       ! there and keeps daba finite elsewhere, where it is multiplied by 0 below)
-      daba = 0.5_wp/(d0*max(cca, 1.0e-8_wp))
+      cm = max(cca, 1.0e-8_wp)
+      ! 1/ssa and 1/cm from one division (ssa = l2/(2 d0) > 0, 1e-8 <= cm <= 1)
+      rsc = 1.0_wp/(ssa*cm)
+      daba = h0*(rsc*ssa)
       ! (alpha_a undefined: hex_solve; the hexagons below alpha_b are set again below)
       bada = merge(-1.0_wp, 1.0_wp, ssa < 1.0_wp)
       bada = merge(bada, 1.0_wp, cca > 0.0_wp)
@@ -764,7 +768,7 @@ contains
       cc = ma*cca + (1.0_wp - ma)*c0(j)
       ss = ma*ssa + (1.0_wp - ma)*s0(j)
       dab = ma*daba
-      inv_s = ma*(1.0_wp/ssa) + (1.0_wp - ma)*inv_s
+      inv_s = ma*(rsc*cm) + (1.0_wp - ma)*inv_s
       d1 = 0.5_wp*l2(j)*inv_s
       d2 = l1(j) - 2.0_wp*d1*cc
       dd2 = 2.0_wp*d1*inv_s
