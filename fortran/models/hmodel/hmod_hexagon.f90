@@ -826,7 +826,7 @@ contains
     type(hex_result), intent(inout) :: r  !! new state, Love moments and sensitivities
     logical, intent(out) :: ok          !! false if no root was found
     logical, intent(out) :: done        !! the root has contact 2 open: r is the result
-    real(wp) :: d0, kn, kt, mu, rr, c, s, d1, d2, n1, delta, tt, t, a_old, lo, hi
+    real(wp) :: d0, kn, kt, mu, rr, c, s, d1, d2, n1, delta, t, a_old, lo, hi
     real(wp) :: inv_s, dd1, dd2, dn1, dtx, f, fp, stp, xi, tanb, inv_fp, f2
     real(wp) :: pn1(4), pd2(4), pt(4), fz(4), dn1z(4), dd2z(4), dtz(4), df2(4)
     integer :: it, reg

@@ -202,7 +202,7 @@ contains
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: nslide, nopen
-    integer :: n, m, k, j, i, ic, is, it, il1, il2
+    integer :: n, m, k, i, ic, is, it, il1, il2
     logical :: ok
 
     if (par%ncoh > 1) then
@@ -446,7 +446,7 @@ contains
     real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
-    real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4), y
+    real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
     logical :: ok
 

@@ -299,8 +299,8 @@ contains
 
     type(contact_params) :: cp
     logical :: has, anyx
-    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3), mm(3, 3)
-    real(wp) :: mmx(3, 6), qm(6, 3), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
+    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3)
+    real(wp) :: mmx(3, 6), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
     real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
     real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
     real(wp) :: sacc(NL, 6), dacc(NL, 36), fw(NL)
