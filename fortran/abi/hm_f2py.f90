@@ -213,17 +213,6 @@ subroutine hm_fabric(props, statev, nprops, nstatv, ndir, theta, alpha, n1, t1, 
   call hmodel_fabric(par, statev, theta, alpha, n1, t1, n2, d1, d2, regime, e)
 end subroutine hm_fabric
 
-!> Name of STATEV(i) of a model for ndir directions.
-subroutine hm_state_name_model(model, i, ndir, name)
-  use hm_material, only: material_state_info
-  implicit none
-  integer, intent(in) :: model, i, ndir
-  character(len=12), intent(out) :: name
-  character(len=16) :: unit
-  character(len=80) :: desc
-  call material_state_info(model, i, ndir, 1, name, unit, desc)
-end subroutine hm_state_name_model
-
 !> Number of half-sphere direction rules.
 subroutine hm_sphere_count(nr)
   use hm_sphere, only: NRULES
@@ -305,16 +294,3 @@ subroutine hm_mixed_step(props, nprops, ndi, nshr, ntens, nstatv, stress, statev
                   ctl, cmat(1:nc, :), g(1:nc), fa, fb, n, tol, maxit, ihead, rec_stress, &
                   rec_strain, rec_dd, rec_head, rec_iter, nok, status, info)
 end subroutine hm_mixed_step
-
-!> Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal, ncoh > 1).
-subroutine hm_state_name_coh(i, ndir, ncoh, name)
-  use hm_material, only: material_state_info
-  use hmod_props, only: HMOD_ID
-  implicit none
-  integer, intent(in) :: i, ndir, ncoh
-  character(len=12), intent(out) :: name
-  character(len=16) :: unit
-  character(len=80) :: desc
-  call material_state_info(HMOD_ID, i, ndir, ncoh, name, unit, desc)
-end subroutine hm_state_name_coh
-

@@ -7,8 +7,12 @@ import numpy as np
 import pytest
 
 import hmicro
-from hmicro import kernel
+from hmicro import _kernel, kernel
 from hmicro.kernel.layouts import header_index
+
+def _str(b) -> str:
+    return (b.decode() if isinstance(b, bytes) else str(b)).strip()
+
 
 MATERIALS = {
     "hmodel": lambda: hmicro.HModel.paper_table2(ndir=12),
@@ -25,10 +29,10 @@ def mat(request):
 def test_layout_covers_the_kernels_nstatv_and_names(mat):
     lay = mat.layout
     assert lay.nstatv == mat.nstatv == kernel.api.nstatv_for(mat.props)
-    assert lay.statev_names == [kernel.api.state_name_coh(i, mat.ndir, lay.ncoh)
-                                if lay.ncoh > 1 else
-                                kernel.api.state_name(i, mat.ndir, mat.model)
-                                for i in range(1, mat.nstatv + 1)]
+    # the kernel's own names, entry by entry (hm_state_info), and nothing after the last
+    names = [_str(_kernel.hm_state_info(mat.model, i, mat.ndir, lay.ncoh)[0])
+             for i in range(1, mat.nstatv + 2)]
+    assert lay.statev_names == names[:-1] and names[-1] == ""
     assert [e.offset for e in lay.statev] == list(range(lay.nstatv))
     assert lay.prop_names[:len(mat.props)] == mat.prop_names[:len(mat.props)]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from . import api
 from .api import check, message, status_info
-from .layouts import Entry, Layout, layout, layout_for, layout_of
+from .layouts import Entry, Layout, layout, layout_of
 
 __all__ = ["api", "check", "message", "status_info", "Entry", "Layout", "layout",
-           "layout_for", "layout_of"]
+           "layout_of"]

@@ -15,8 +15,8 @@ import numpy as np
 from .. import _kernel
 from .._errors import error_class
 
-__all__ = ["check", "message", "status_info", "prop_table", "state_name", "state_name_coh",
-           "state_row", "state_info", "layout_of_props", "model_info", "models",
+__all__ = ["check", "message", "status_info", "prop_table",
+           "state_row", "layout_of_props", "model_info", "models",
            "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
            "update",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
@@ -67,16 +67,6 @@ def _prop_table(model: int) -> tuple[tuple[str, str, str], ...]:
         name, unit, desc = _kernel.hm_prop_info(model, i)
         rows.append((_str(name), _str(unit), _str(desc)))
     return tuple(rows)
-
-
-def state_name_coh(i: int, ndir: int, ncoh: int) -> str:
-    """Name of STATEV(i) of the H-model with ncoh cohorts per direction (renewal)."""
-    return _str(_kernel.hm_state_name_coh(i, ndir, ncoh))
-
-
-def state_name(i: int, ndir: int, model: int = 1) -> str:
-    """Name of STATEV(i) (1-based) of a model for ndir directions."""
-    return _str(_kernel.hm_state_name_model(model, i, ndir))
 
 
 def sphere_rules() -> dict[int, int]:
@@ -221,10 +211,3 @@ def models() -> dict[int, str]:
         if found:
             out[i] = _str(title)
     return out
-
-
-def state_info(model: int, i: int, ndir: int, ncoh: int = 1) -> tuple[str, str]:
-    """(unit, meaning) of STATEV(i) (1-based) from the kernel's table of the model's state
-    (``hm_state_info``)."""
-    _name, unit, desc = _kernel.hm_state_info(int(model), int(i), int(ndir), int(ncoh))
-    return _str(unit), _str(desc)

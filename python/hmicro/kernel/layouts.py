@@ -19,10 +19,8 @@ from functools import lru_cache
 
 from . import api
 
-__all__ = ["Entry", "Layout", "layout", "layout_for", "header_index"]
+__all__ = ["Entry", "Layout", "layout", "layout_of", "header_index"]
 
-#: most cohorts per direction the kernel's names can spell (one digit: 'T1_2_017')
-_MAX_COHORTS = 9
 _DIRECTION = re.compile(r"^(?P<stem>[A-Z][A-Z0-9]*?)(?:_(?P<coh>\d))?_(?P<dir>\d{3,})$")
 
 
@@ -170,20 +168,6 @@ def layout_of(props) -> Layout:
         raise ValueError(f"the kernel names {lay.nstatv} STATEV entries of model {props[0]:g} "
                          f"but needs {nstatv}")
     return lay
-
-
-@lru_cache(maxsize=64)
-def layout_for(model: int, ndir: int, nstatv: int) -> Layout:
-    """The :class:`Layout` of a model and direction count whose STATEV has exactly
-    ``nstatv`` entries (the cohort count is the one that gives that length)."""
-    for ncoh in range(1, _MAX_COHORTS + 1):
-        lay = layout(model, ndir, ncoh)
-        if lay.nstatv == nstatv:
-            return lay
-        if ncoh == 1 and lay.nstatv > nstatv:
-            break
-    raise ValueError(f"no STATEV layout of model {model} with NDIR = {ndir} has "
-                     f"{nstatv} entries")
 
 
 def header_index(model: int, name: str) -> int:
