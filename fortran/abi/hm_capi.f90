@@ -11,10 +11,12 @@
 !> UMAT call would update it; on failure of point i its stress and state are unchanged,
 !> status[i] holds the code and the other points go on. DDSDDE blocks are column-major
 !> (Fortran order, as a UMAT fills them) and symmetric only if the model's tangent is.
+!> What does not change between the points is done once (the layout and PROPS checks; for the
+!> H-model the direction set): hm_umat:umat_core_batch.
 subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
                                props, status) bind(C, name='hmicro_update_batch')
   use, intrinsic :: iso_c_binding, only: c_int, c_double
-  use hm_umat, only: umat_core
+  use hm_umat, only: umat_core_batch
   implicit none
   integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
   real(c_double), intent(inout) :: stress(ntens, npt)          !! STRESS per point, tension +
@@ -23,16 +25,9 @@ subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdd
   real(c_double), intent(in) :: dstran(ntens, npt)             !! DSTRAN per point
   real(c_double), intent(in) :: props(nprops)                  !! PROPS, shared by all points
   integer(c_int), intent(out) :: status(npt)                   !! HM_OK = 0 or HM_ERR_* per point
-  real(c_double) :: info(4)
-  integer :: i, nsub, ndi, nshr, st
 
-  ndi = 3
-  nshr = ntens - 3
-  do i = 1, npt
-    call umat_core(stress(:, i), statev(:, i), ddsdde(:, :, i), dstran(:, i), props, ndi, &
-                   nshr, nsub, st, info)
-    status(i) = int(st, c_int)
-  end do
+  if (npt < 1) return
+  call umat_core_batch(stress, statev, ddsdde, dstran, props, 3, ntens - 3, status)
 end subroutine hmicro_update_batch
 
 !> One point with the status and message details returned instead of printed: the

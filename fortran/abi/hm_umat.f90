@@ -12,14 +12,14 @@ module hm_umat
   use hm_kinds, only: wp
   use hm_status, only: HM_OK, HM_ERR_NTENS, HM_ERR_INCREMENT_TOO_LARGE, HM_ERR_NONFINITE_STRAIN, &
                        hm_status_recoverable
-  use hm_material, only: material_update, material_message, HM_MSG_LEN
+  use hm_material, only: material_update, material_update_batch, material_message, HM_MSG_LEN
   use, intrinsic :: iso_fortran_env, only: error_unit
   implicit none
   private
 
   real(wp), parameter, public :: PNEWDT_FATAL = 1.0e-6_wp  !! cutback asked for on fatal errors
 
-  public :: umat_core, umat_report, umat_refused_tangent
+  public :: umat_core, umat_core_batch, umat_report, umat_refused_tangent
 
 contains
 
@@ -70,6 +70,68 @@ contains
     stress = -sig(1:ntens)
     ddsdde = dd(1:ntens, 1:ntens)
   end subroutine umat_core
+
+  !> umat_core on npt points with the same PROPS (one point a column), in one call: each point's
+  !> STRESS, STATEV, DDSDDE and status bit-identical to its own umat_core call (a refused point
+  !> keeps its STRESS and STATEV, DDSDDE is the identity, and the others go on). The layout is
+  !> checked once, the points converted into work arrays (the heap: one allocation each a
+  !> call, whatever npt) and handed to the material in one call (hm_material:
+  !> material_update_batch), which validates PROPS once and lets the model share what does not
+  !> change between the points. Without memory for the work arrays: umat_core point by point.
+  pure subroutine umat_core_batch(stress, statev, ddsdde, dstran, props, ndi, nshr, status)
+    real(wp), intent(inout), contiguous :: stress(:, :)      !! STRESS (NTENS, npt), tension +
+    real(wp), intent(inout), contiguous :: statev(:, :)      !! STATEV (NSTATV, npt)
+    real(wp), intent(out), contiguous :: ddsdde(:, :, :)     !! DDSDDE (NTENS, NTENS, npt)
+    real(wp), intent(in), contiguous :: dstran(:, :)         !! DSTRAN (NTENS, npt)
+    real(wp), intent(in) :: props(:)                         !! PROPS, shared by all points
+    integer, intent(in) :: ndi, nshr                         !! direct and shear components
+    integer, intent(out) :: status(:)                        !! HM_OK or HM_ERR_*, per point
+    real(wp), allocatable :: sig(:, :), deps(:, :), dd(:, :, :), info(:, :), sig0(:, :)
+    integer, allocatable :: nsub(:)
+    real(wp) :: inf(4)
+    integer :: ntens, npt, i, ierr, ns
+
+    ntens = size(stress, 1)
+    npt = size(stress, 2)
+    if (npt < 1) return
+    ! 1. layout (as umat_core, once for all points)
+    if (.not. ((ntens == 4 .and. ndi == 3 .and. nshr == 1) .or. &
+               (ntens == 6 .and. ndi == 3 .and. nshr == 3)) .or. &
+        size(dstran, 1) /= ntens .or. size(ddsdde, 1) /= ntens .or. size(ddsdde, 2) /= ntens) then
+      do i = 1, npt
+        status(i) = HM_ERR_NTENS
+        call identity(ddsdde(:, :, i))
+      end do
+      return
+    end if
+    allocate (sig(6, npt), deps(6, npt), dd(6, 6, npt), info(4, npt), sig0(6, npt), nsub(npt), &
+              stat=ierr)
+    if (ierr /= 0) then
+      do i = 1, npt
+        call umat_core(stress(:, i), statev(:, i), ddsdde(:, :, i), dstran(:, i), props, ndi, &
+                       nshr, ns, status(i), inf)
+      end do
+      return
+    end if
+    ! 2. tension positive -> compression positive
+    do i = 1, npt
+      sig(1:ntens, i) = -stress(:, i)
+      sig(ntens + 1:6, i) = 0.0_wp
+      deps(1:ntens, i) = -dstran(:, i)
+      deps(ntens + 1:6, i) = 0.0_wp
+    end do
+    ! 3. material
+    call material_update_batch(props, statev, sig, deps, dd, nsub, status, info, sig0)
+    ! 4. back to the FE convention
+    do i = 1, npt
+      if (status(i) /= HM_OK) then
+        call identity(ddsdde(:, :, i))
+      else
+        stress(:, i) = -sig(1:ntens, i)
+        ddsdde(:, :, i) = dd(1:ntens, 1:ntens, i)
+      end if
+    end do
+  end subroutine umat_core_batch
 
   !> DDSDDE of a refused call: the identity (on its leading square, whatever its shape).
   pure subroutine identity(ddsdde)

@@ -44,6 +44,11 @@ module hm_contract
     procedure :: shared_message => contract_message
     procedure :: prop_name => contract_prop_name
     procedure :: state_name => contract_state_name
+    !> Many points with the same PROPS (update_batch_i below); the default updates them one after
+    !> the other with `update`. A model may override it to share what does not change between
+    !> the points (PROPS validated once, direction sets, work arrays), each point's result
+    !> bit-identical to its own `update`.
+    procedure :: update_batch => contract_update_batch
   end type material_model
 
   abstract interface
@@ -169,6 +174,30 @@ contains
       msg = common_message(status, info)
     end select
   end function contract_message
+
+  !> npt points (one a column) with the same PROPS, each updated exactly as `update` would
+  !> update it alone (bit for bit, refusals included: a refused point keeps its `sig` and
+  !> `statev`, status(i) and info(:, i) say why, and the other points go on). The contract's
+  !> default: `update`, point after point. A model's override keeps these dummies and their
+  !> attributes (and the pass argument, as its procedures are otherwise nopass).
+  pure subroutine contract_update_batch(self, props, statev, sig, deps, ddsdde, nsub, status, &
+                                        info, sig_start)
+    class(material_model), intent(in) :: self              !! the model
+    real(wp), intent(in) :: props(:)                       !! PROPS, shared by all points
+    real(wp), intent(inout), contiguous :: statev(:, :)    !! STATEV (NSTATV, npt)
+    real(wp), intent(inout), contiguous :: sig(:, :)       !! stress (6, npt), compression +
+    real(wp), intent(in), contiguous :: deps(:, :)         !! strain increment (6, npt)
+    real(wp), intent(out), contiguous :: ddsdde(:, :, :)   !! tangent (6, 6, npt)
+    integer, intent(out) :: nsub(:)                        !! sub-increments used, per point
+    integer, intent(out) :: status(:)                      !! HM_OK or an HM_ERR_* code, per point
+    real(wp), intent(out), contiguous :: info(:, :)        !! details (4, npt)
+    real(wp), intent(out), contiguous :: sig_start(:, :)   !! stress at the start (6, npt)
+    integer :: i
+    do i = 1, size(statev, 2)
+      call self%update(props, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
+                       status(i), info(:, i), sig_start(:, i))
+    end do
+  end subroutine contract_update_batch
 
   !> Name of PROPS(i) of the model ('' out of range).
   pure function contract_prop_name(self, i) result(name)

@@ -21,7 +21,7 @@ module hm_material
   integer, parameter, public :: MODEL_ID_MAX = 9
 
   public :: HM_MSG_LEN
-  public :: material_update, material_nstatv, material_message, material_layout
+  public :: material_update, material_update_batch, material_nstatv, material_message, material_layout
   public :: material_info, material_prop_info, material_state_info, model_id_of
   public :: material_state_check
 
@@ -179,6 +179,38 @@ contains
     if (status == HM_OK) call m%update(props, statev, sig, deps, ddsdde, nsub, status, info, s0)
     if (present(sig_start)) sig_start = s0
   end subroutine material_update
+
+  !> npt material updates with the same PROPS (one point a column), each exactly as
+  !> material_update would make it: the model is found once, then its update_batch (hm_contract)
+  !> takes the points. A refused point keeps its `sig` and `statev` (status(i), info(:, i)),
+  !> and the others go on.
+  pure subroutine material_update_batch(props, statev, sig, deps, ddsdde, nsub, status, info, &
+                                        sig_start)
+    real(wp), intent(in) :: props(:)                       !! PROPS, shared by all points
+    real(wp), intent(inout), contiguous :: statev(:, :)    !! STATEV (NSTATV, npt)
+    real(wp), intent(inout), contiguous :: sig(:, :)       !! stress (6, npt), compression +
+    real(wp), intent(in), contiguous :: deps(:, :)         !! strain increment (6, npt)
+    real(wp), intent(out), contiguous :: ddsdde(:, :, :)   !! tangent (6, 6, npt)
+    integer, intent(out) :: nsub(:)                        !! sub-increments used, per point
+    integer, intent(out) :: status(:)                      !! HM_OK or an HM_ERR_* code, per point
+    real(wp), intent(out), contiguous :: info(:, :)        !! details (4, npt)
+    real(wp), intent(out), contiguous :: sig_start(:, :)   !! stress at the start (6, npt)
+    class(material_model), allocatable :: m
+    real(wp) :: inf(4)
+    integer :: id, st, i
+    ddsdde = 0.0_wp
+    nsub = 0
+    sig_start = sig
+    call bad_model(props, id, st, inf, m)
+    if (st /= HM_OK) then
+      do i = 1, size(status)
+        status(i) = st
+        info(:, i) = inf
+      end do
+      return
+    end if
+    call m%update_batch(props, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
+  end subroutine material_update_batch
 
   !> The model of PROPS and its id, or a refusal with its details.
   pure subroutine bad_model(props, id, status, info, m)

@@ -17,7 +17,9 @@ module hmod_model
   use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
                         hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG
   use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE
-  use hmod_physics, only: hmodel_init, hmodel_update, hmodel_substeps, isotropic_ratio
+  use hmod_physics, only: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_substeps, &
+                          isotropic_ratio
+  use hm_circle, only: circle_directions
   implicit none
   private
 
@@ -46,6 +48,7 @@ module hmod_model
     procedure, nopass :: update => hmod_update
     procedure, nopass :: message => hmod_message
     procedure, nopass :: prop_range => hmod_prop_range
+    procedure :: update_batch => hmod_update_batch
   end type hmod_material
 
   public :: admissible_alpha0_range
@@ -103,15 +106,79 @@ contains
     real(wp), intent(out) :: info(4)         !! details for the message
     real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     type(hmod_params) :: par
-    real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), scale, emax, p, kappa
-    integer :: need, i, bad
-    logical :: first
 
     sig_start = sig
     ddsdde = 0.0_wp
     nsub = 0
     call checked_params(props, par, status, info)
     if (status /= HM_OK) return
+    call hmod_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
+  end subroutine hmod_update
+
+  !> Many points with the same PROPS (hm_contract: update_batch): PROPS validated once, the
+  !> direction set computed once (without renewal), then every point as hmod_update makes it,
+  !> bit for bit (the same operations on the same values).
+  pure subroutine hmod_update_batch(self, props, statev, sig, deps, ddsdde, nsub, status, info, &
+                                    sig_start)
+    class(hmod_material), intent(in) :: self               !! the model
+    real(wp), intent(in) :: props(:)                       !! PROPS, shared by all points
+    real(wp), intent(inout), contiguous :: statev(:, :)    !! STATEV (NSTATV, npt)
+    real(wp), intent(inout), contiguous :: sig(:, :)       !! stress (6, npt), compression +
+    real(wp), intent(in), contiguous :: deps(:, :)         !! strain increment (6, npt)
+    real(wp), intent(out), contiguous :: ddsdde(:, :, :)   !! tangent (6, 6, npt)
+    integer, intent(out) :: nsub(:)                        !! sub-increments used, per point
+    integer, intent(out) :: status(:)                      !! HM_OK or an HM_ERR_* code, per point
+    real(wp), intent(out), contiguous :: info(:, :)        !! details (4, npt)
+    real(wp), intent(out), contiguous :: sig_start(:, :)   !! stress at the start (6, npt)
+    type(hmod_params) :: par
+    real(wp), allocatable :: pn(:, :), w(:)
+    real(wp) :: inf(4)
+    integer :: i, st, ierr
+
+    sig_start = sig
+    ddsdde = 0.0_wp
+    nsub = 0
+    call checked_params(props, par, st, inf)
+    do i = 1, size(status)
+      status(i) = st
+      info(:, i) = inf
+    end do
+    if (st /= HM_OK) return
+    ierr = 1
+    if (par%ncoh == 1) allocate (pn(par%ndir, 3), w(par%ndir), stat=ierr)
+    if (ierr == 0) then
+      call circle_directions(par%ndir, pn, w)
+      do i = 1, size(status)
+        call hmod_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
+                             status(i), info(:, i), sig_start(:, i), pn, w)
+      end do
+    else
+      ! (renewal: its update makes its own directions)
+      do i = 1, size(status)
+        call hmod_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
+                             status(i), info(:, i), sig_start(:, i))
+      end do
+    end if
+  end subroutine hmod_update_batch
+
+  !> hmod_update on validated parameters; with (pn, w), the direction set of circle_directions
+  !> for par%ndir (given by a batch, NCOH = 1 only), else made by the update.
+  pure subroutine hmod_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start, &
+                                  pn, w)
+    type(hmod_params), intent(in) :: par     !! validated parameters
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see hmod_state)
+    real(wp), intent(inout) :: sig(6)        !! stress, compression positive
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: ddsdde(6, 6)  !! consistent tangent d sig / d deps (zero on entry)
+    integer, intent(inout) :: nsub           !! sub-increments used (zero on entry)
+    integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
+    real(wp), intent(inout) :: info(4)       !! details for the message (those of checked_params)
+    real(wp), intent(inout) :: sig_start(6)  !! stress at the start of the increment (sig on entry)
+    real(wp), intent(in), optional, contiguous :: pn(:, :)   !! circle_directions: n (x) n (-)
+    real(wp), intent(in), optional, contiguous :: w(:)       !! circle_directions: weights (-)
+    real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), scale, emax, p, kappa
+    integer :: need, i, bad
+    logical :: first
 
     need = hmod_nstatv(par%ndir, par%ncoh)
     d2 = deps([1, 2, 4])
@@ -162,7 +229,11 @@ contains
         return
       end if
       ! hmodel_update writes statev only once the update is known to be finite
-      call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info)
+      if (present(pn)) then
+        call hmodel_update_dirs(par, pn, w, d2, statev(1:need), sig2, dd2, status, info)
+      else
+        call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info)
+      end if
     end if
     if (status /= HM_OK) then
       sig_start = sig
@@ -184,7 +255,7 @@ contains
       if (i /= 4) ddsdde(i, i) = scale
     end do
     status = HM_OK
-  end subroutine hmod_update
+  end subroutine hmod_update_par
 
   !> First call of the H-model: build the state from sig0 in a copy (of the entries the model
   !> needs, NSTATV-independent), apply the first increment to it, and commit it only on success.

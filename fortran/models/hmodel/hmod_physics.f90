@@ -19,7 +19,7 @@ module hmod_physics
 
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
 
-  public :: hmodel_init, hmodel_update, hmodel_fabric, hmodel_substeps, isotropic_ratio
+  public :: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_fabric, hmodel_substeps, isotropic_ratio
 
   !> Running sums of the Love average and of its tangent over the directions.
   type :: love_sums
@@ -183,10 +183,31 @@ contains
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
     real(wp), intent(out) :: info(4)         !! failing direction for the message
+    real(wp) :: pn(par%ndir, 3), w(par%ndir)
+
+    if (par%ncoh > 1) then
+      call hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
+      return
+    end if
+    call circle_directions(par%ndir, pn, w)
+    call hmodel_update_dirs(par, pn, w, deps, statev, sig, ddsdde, status, info)
+  end subroutine hmodel_update
+
+  !> hmodel_update without renewal (NCOH = 1) on a direction set given by the caller: that of
+  !> hm_circle:circle_directions for par%ndir (a batch of points computes it once).
+  pure subroutine hmodel_update_dirs(par, pn, w, deps, statev, sig, ddsdde, status, info)
+    type(hmod_params), intent(in) :: par       !! parameters (ncoh = 1)
+    real(wp), intent(in) :: pn(par%ndir, 3)  !! circle_directions: Voigt vectors of n (x) n (-)
+    real(wp), intent(in) :: w(par%ndir)      !! circle_directions: weights (-)
+    real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
+    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
+    real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
+    real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
+    integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
+    real(wp), intent(out) :: info(4)         !! failing direction for the message
 
     type(hex_params) :: hp
     type(hex_result) :: r
-    real(wp) :: pn(par%ndir, 3), w(par%ndir)
     ! the new state is kept apart until the update is known to be finite (then committed);
     ! everything else lives per batch of CHUNK hexagons, so that the stack does not grow
     ! with more than these five blocks
@@ -205,16 +226,11 @@ contains
     integer :: n, m, k, i, ic, is, it, il1, il2
     logical :: ok
 
-    if (par%ncoh > 1) then
-      call hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
-      return
-    end if
     info = 0.0_wp
     sig = 0.0_wp
     ddsdde = 0.0_wp
     n = par%ndir
     hp = hex_constants(par)
-    call circle_directions(n, pn, w)
     m = hmodel_substeps(par, deps)
     rm = 1.0_wp/real(m, wp)
     tr = deps(1) + deps(2)
@@ -389,7 +405,7 @@ contains
     statev(HS_NSUB) = real(m, wp)
     status = HM_OK
 
-  end subroutine hmodel_update
+  end subroutine hmodel_update_dirs
 
   !> The hexagon of a birth: opening angle alpha (cos c, sin s), both contacts just touching
   !> (d1 = d2 = 2 rg, no force, T1 = 0): l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha)
