@@ -20,6 +20,27 @@ subroutine hm_update(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprop
   call umat_core(stress, statev, ddsdde, dstran, props, ndi, nshr, nsub, status, info)
 end subroutine hm_update
 
+!> npt UMAT calls with the same PROPS in one call (hm_umat:umat_core_batch, the C entry
+!> hmicro_update_batch): point i is column i (stress(:, i), statev(:, i), dstran(:, i)), that is
+!> row i of a C-ordered numpy array (npt, ntens); each point is updated in place exactly as one
+!> hm_update call would update it (a refused point keeps its STRESS and STATEV, status(i) /= 0).
+!> NDI = 3, NSHR = NTENS - 3.
+subroutine hm_update_batch(stress, statev, ddsdde, dstran, props, ntens, nstatv, nprops, npt, &
+                           status)
+  use hm_kinds, only: wp
+  use hm_umat, only: umat_core_batch
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops, npt
+  real(wp), intent(inout) :: stress(ntens, npt)          !! STRESS per point, tension positive
+  real(wp), intent(inout) :: statev(nstatv, npt)         !! STATEV per point
+  real(wp), intent(inout) :: ddsdde(ntens, ntens, npt)   !! DDSDDE per point (written)
+  real(wp), intent(in) :: dstran(ntens, npt)             !! DSTRAN per point
+  real(wp), intent(in) :: props(nprops)                  !! PROPS, shared by all points
+  integer, intent(inout) :: status(npt)                  !! HM_OK = 0 or an error code (written)
+  if (npt < 1) return
+  call umat_core_batch(stress, statev, ddsdde, dstran, props, 3, ntens - 3, status)
+end subroutine hm_update_batch
+
 !> One UMAT call from the state (stress0, statev0), which is left as it is: the new STRESS and
 !> STATEV come back as new arrays with DDSDDE. For MaterialPoint.trial/update, whose two
 !> layouts are NTENS = 4 (NDI = 3, NSHR = 1) and NTENS = 6 (NDI = 3, NSHR = 3): NSHR = NTENS - 3

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import hmicro
-from conftest import loaded_point, load_testing_module
+from conftest import drained_biaxial_states, loaded_point, load_testing_module
 
 _testing = load_testing_module()
 
@@ -53,3 +53,158 @@ def test_batch_is_bit_identical_to_single_calls(model):
     assert np.array_equal(bsv[:, refused].view(np.uint64), statev[:, refused].view(np.uint64))
     ok = np.flatnonzero(bstat == 0)
     assert np.all(np.any(bst[:, ok] != stress[:, ok], axis=0))
+
+
+# ---- many points, each in a state of its own -------------------------------------------------
+
+HS_INIT, HS_MODEL = 0, 1      # STATEV(1) INIT, STATEV(2) MODEL (0-based rows)
+
+
+def _path_states(mat, ntens, n):
+    """n different states of one loading path (stress, statev), tension positive."""
+    out = []
+    if mat.model == 2:
+        p = hmicro.MaterialPoint(mat, ntens=ntens)
+        for k in range(n):
+            p.update(np.array([-4e-4, 1.5e-4, 1e-4, 2e-5*(k % 3), 0, 0])[:ntens])
+            out.append((p.stress.copy(), p.statev.copy()))
+        return out
+    if mat.model == 0:
+        p = hmicro.MaterialPoint(mat, ntens=ntens)
+        for k in range(n):
+            p.update(np.linspace(-1e-4, 1e-4, ntens)*(1 + k))
+            out.append((p.stress.copy(), p.statev.copy()))
+        return out
+    for p in drained_biaxial_states(mat, 200e3, 0.004, n, ntens=ntens):
+        out.append((p.stress.copy(), p.statev.copy()))
+    return out
+
+
+def _mixed_points(mat, ntens, npt, rng):
+    """npt points: different states of a loading path, first calls (zero STATEV, from P0 or from
+    a compressive stress), increments from 1e-6 to 1.5e-2 (two sub-increments at the default
+    DE_SUB), and refusals of every kind a point can have on its own."""
+    states = _path_states(mat, ntens, 24)
+    nstatv = states[0][1].size
+    stress = np.zeros((ntens, npt))
+    statev = np.zeros((nstatv, npt))
+    dstran = np.zeros((ntens, npt))
+    plane = mat.model == 1
+    for i in range(npt):
+        s, sv = states[i % len(states)]
+        stress[:, i] = s
+        statev[:, i] = sv
+        size = 10.0**rng.uniform(-6, -3)
+        d = size*rng.uniform(-1, 1, ntens)
+        if plane:
+            d[2:] = 0.0
+            d[3] = size*rng.uniform(-1, 1)     # gamma12
+            if ntens == 6:
+                d[4:] = 0.0
+        dstran[:, i] = d
+    first = [5, 17, 40]                         # first calls: STATEV zero
+    statev[:, first] = 0.0
+    stress[:, 5] = 0.0                          # from P0 (or zero stress)
+    stress[:, [17, 40]] = 0.0                   # from a compressive stress
+    stress[:3, 17] = -150e3
+    stress[:3, 40] = -60e3
+    big = [9, 33]                               # 1.5e-2: two sub-increments (DE_SUB 1e-2)
+    dstran[:, big] *= 1.5e-2/np.max(np.abs(dstran[:, big]), axis=0)
+    refused = {}
+    dstran[1, 3] = np.nan;                      refused[3] = 10     # NaN increment
+    dstran[0, 7] = -2.0;                        refused[7] = 11     # above DE_MAX
+    statev[statev.shape[0] - 2, 11] = np.nan;   refused[11] = 28    # corrupt state
+    statev[HS_MODEL, 21] = 7.0;                 refused[21] = 28    # another model's state
+    if plane and ntens == 6:
+        dstran[2, 27] = 1e-4;                   refused[27] = 27    # out-of-plane increment
+    if mat.model != 0:
+        statev[:, 45] = 0.0                                         # first call from tension
+        stress[:3, 45] = 1e3
+        stress[3:, 45] = 0.0
+        refused[45] = None
+    return (np.asfortranarray(stress), np.asfortranarray(statev), np.asfortranarray(dstran),
+            refused)
+
+
+def _materials():
+    return [
+        ("hmodel-4", hmicro.HModel.paper_table2(), 4),
+        ("hmodel-6", hmicro.HModel.paper_table2(ndir=36), 6),
+        ("hmodel-renewal", hmicro.HModel.paper_table2(ndir=24, lambda_h=5.0), 4),
+        ("microdir", hmicro.MicroDirectional.paper_table1(ndir=43, theta_e=32.0), 6),
+        ("elastic-6", hmicro.Elastic(E=50e6, nu=0.3, p0=100e3), 6),
+        ("elastic-4", hmicro.Elastic(E=50e6, nu=0.3, p0=100e3), 4),
+    ]
+
+
+@pytest.mark.parametrize("name,mat,ntens", _materials(), ids=[m[0] for m in _materials()])
+def test_batch_of_different_states_is_bit_identical(name, mat, ntens):
+    """96 points, each in a state of its own (a loading path, first calls, one and two
+    sub-increments, refusals of every kind): the batch gives every point the stress, STATEV,
+    DDSDDE and status of its own single call, bit for bit; the refused points come back as
+    they went in, with the status of their refusal, and the others are updated."""
+    rng = np.random.default_rng(7)
+    stress, statev, dstran, refused = _mixed_points(mat, ntens, 96, rng)
+    props = np.ascontiguousarray(mat.props)
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+                                                                           dstran, props)
+    assert np.array_equal(bstat, sstat)
+    for b, s in ((bst, sst), (bsv, ssv), (bdd, sdd)):
+        assert np.array_equal(b.view(np.uint64), s.view(np.uint64))
+    bad = np.flatnonzero(bstat != 0)
+    assert set(bad) == set(refused)
+    for i, code in refused.items():
+        if code is not None:
+            assert bstat[i] == code, (i, bstat[i])
+    assert np.array_equal(bst[:, bad].view(np.uint64), stress[:, bad].view(np.uint64))
+    assert np.array_equal(bsv[:, bad].view(np.uint64), statev[:, bad].view(np.uint64))
+    ok = np.flatnonzero(bstat == 0)
+    assert ok.size >= 90
+    changed = np.any(bsv[:, ok] != statev[:, ok], axis=0) | np.any(bst[:, ok] != stress[:, ok],
+                                                                      axis=0)
+    assert np.all(changed)                                       # every good point updated
+
+
+def test_batch_refused_as_a_whole():
+    """What all points share is checked once: PROPS out of range, or a stress layout the
+    kernel does not take, refuses every point with the status of its single call, each
+    left as it came in."""
+    rng = np.random.default_rng(3)
+    mat = hmicro.HModel.paper_table2(ndir=24)
+    stress, statev, dstran, _ = _mixed_points(mat, 4, 48, rng)
+    props = np.ascontiguousarray(mat.props).copy()
+    props[1] = -1.0                                  # KN <= 0
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+                                                                           dstran, props)
+    assert np.all(bstat == 22) and np.array_equal(bstat, sstat)
+    assert np.array_equal(bst, stress) and np.array_equal(bsv, statev, equal_nan=True)
+    assert np.array_equal(bdd, sdd)
+    five = np.asfortranarray(np.zeros((5, 48)))     # NTENS = 5: no layout the kernel takes
+    out = _testing.hm_batch_compare(five, statev, five, np.ascontiguousarray(mat.props))
+    assert np.all(out[3] == 24) and np.array_equal(out[3], out[7])
+    assert np.array_equal(out[2], out[6])
+
+
+def test_python_update_batch_equals_single_updates():
+    """hmicro.kernel.api.update_batch (one kernel call for an (npt, ...) array set) updates
+    every row in place exactly as api.update does point by point; the tangents come back as
+    ddsdde[i] = DDSDDE of point i."""
+    from hmicro.kernel import api
+    rng = np.random.default_rng(5)
+    mat = hmicro.HModel.paper_table2()
+    stress, statev, dstran, refused = _mixed_points(mat, 4, 70, rng)
+    props = np.ascontiguousarray(mat.props)
+    s_b = stress.T.copy()             # (npt, ntens), C order: a point a row
+    v_b = statev.T.copy()
+    dd_b, st_b = api.update_batch(props, s_b, v_b, dstran.T)
+    for i in range(stress.shape[1]):
+        s1 = stress[:, i].copy()
+        v1 = statev[:, i].copy()
+        dd1, _, st1, _ = api.update(s1, v1, dstran[:, i].copy(), props, 3, 1)
+        assert st1 == st_b[i]
+        assert np.array_equal(s1.view(np.uint64), s_b[i].view(np.uint64))
+        assert np.array_equal(v1.view(np.uint64), v_b[i].view(np.uint64))
+        assert np.array_equal(np.asarray(dd1).view(np.uint64), dd_b[i].view(np.uint64))
+    assert set(np.flatnonzero(st_b)) == set(refused)
+    with pytest.raises(ValueError, match="in place"):
+        api.update_batch(props, np.asfortranarray(s_b), v_b, dstran.T)   # not C-contiguous

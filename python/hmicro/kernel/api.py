@@ -18,7 +18,7 @@ from .._errors import error_class
 __all__ = ["check", "message", "status_info", "prop_table",
            "state_row", "layout_of_props", "model_info", "models",
            "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
-           "update",
+           "update", "update_batch",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
 
@@ -124,6 +124,65 @@ def update(stress, statev, dstrain, props, ndi: int, nshr: int):
     """One UMAT call in place (``hm_update``): ``stress`` and ``statev`` are updated (left as
     they came in when refused); returns (ddsdde, nsub, status, info)."""
     return _kernel.hm_update(stress, statev, dstrain, props, ndi, nshr)
+
+
+def _points(a, name: str, npt: int | None = None) -> np.ndarray:
+    """``a`` as it is if it is a float64, C-contiguous (npt, n) array (updated in place)."""
+    if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.ndim == 2
+            and a.flags.c_contiguous and a.flags.writeable):
+        raise ValueError(f"{name} must be a writeable, C-contiguous float64 array of shape "
+                         f"(npt, n): it is updated in place")
+    if npt is not None and a.shape[0] != npt:
+        raise ValueError(f"{name} has {a.shape[0]} rows, stress has {npt} (one row a point)")
+    return a
+
+
+def update_batch(props, stress: np.ndarray, statev: np.ndarray, dstrain, ddsdde=None):
+    """Many UMAT calls with the same PROPS in one kernel call (``hm_update_batch``, the C entry
+    ``hmicro_update_batch``): what does not change between the points (the layout, PROPS, the
+    H-model's direction set) is prepared once, and every point is updated exactly as one
+    :func:`update` call would update it, bit for bit.
+
+    Parameters
+    ----------
+    props : array_like
+        PROPS, shared by all points.
+    stress : numpy.ndarray
+        (npt, ntens) float64, C-contiguous: row i is point i's STRESS (tension positive),
+        updated in place. NTENS = 4 or 6 (NDI = 3, NSHR = NTENS - 3).
+    statev : numpy.ndarray
+        (npt, nstatv) float64, C-contiguous: row i is point i's STATEV, updated in place.
+    dstrain : array_like
+        (npt, ntens): the strain increments (engineering shear).
+    ddsdde : numpy.ndarray, optional
+        (npt, ntens, ntens) float64, C-contiguous, to write the tangents into (else made).
+
+    Returns
+    -------
+    ddsdde : numpy.ndarray
+        (npt, ntens, ntens): ``ddsdde[i]`` is point i's DDSDDE (the identity where refused); a
+        transposed view of the array the kernel fills (Fortran order per point).
+    status : numpy.ndarray
+        (npt,) int32: 0, or the code of point i's refusal (its stress and state are then as
+        they came in; the other points go on). :func:`message` words it (info zeros).
+    """
+    stress = _points(stress, "stress")
+    npt, ntens = stress.shape
+    statev = _points(statev, "statev", npt)
+    de = np.ascontiguousarray(dstrain, dtype=np.float64)
+    if de.shape != stress.shape:
+        raise ValueError(f"dstrain has shape {de.shape}, stress {stress.shape}")
+    if ddsdde is None:
+        ddsdde = np.empty((npt, ntens, ntens))
+    elif not (isinstance(ddsdde, np.ndarray) and ddsdde.dtype == np.float64
+              and ddsdde.shape == (npt, ntens, ntens) and ddsdde.flags.c_contiguous):
+        raise ValueError(f"ddsdde must be a C-contiguous float64 array of shape "
+                         f"({npt}, {ntens}, {ntens})")
+    status = np.zeros(npt, dtype=np.int32)
+    if npt > 0:
+        _kernel.hm_update_batch(stress.T, statev.T, ddsdde.T, de.T,
+                                np.ascontiguousarray(props, dtype=np.float64), status)
+    return ddsdde.transpose(0, 2, 1), status
 
 
 def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
