@@ -77,7 +77,8 @@ contains
   !> checked once, the points converted into work arrays (the heap: one allocation each a
   !> call, whatever npt) and handed to the material in one call (hm_material:
   !> material_update_batch), which validates PROPS once and lets the model share what does not
-  !> change between the points. Without memory for the work arrays: umat_core point by point.
+  !> change between the points. One point, or no memory for the work arrays: umat_core point
+  !> by point.
   pure subroutine umat_core_batch(stress, statev, ddsdde, dstran, props, ndi, nshr, status)
     real(wp), intent(inout), contiguous :: stress(:, :)      !! STRESS (NTENS, npt), tension +
     real(wp), intent(inout), contiguous :: statev(:, :)      !! STATEV (NSTATV, npt)
@@ -104,8 +105,10 @@ contains
       end do
       return
     end if
-    allocate (sig(6, npt), deps(6, npt), dd(6, 6, npt), info(4, npt), sig0(6, npt), nsub(npt), &
-              stat=ierr)
+    ierr = 1
+    ! (one point: nothing to share, and the work arrays would cost more than they save)
+    if (npt > 1) allocate (sig(6, npt), deps(6, npt), dd(6, 6, npt), info(4, npt), sig0(6, npt), &
+                           nsub(npt), stat=ierr)
     if (ierr /= 0) then
       do i = 1, npt
         call umat_core(stress(:, i), statev(:, i), ddsdde(:, :, i), dstran(:, i), props, ndi, &

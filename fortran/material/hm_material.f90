@@ -198,11 +198,11 @@ contains
     class(material_model), allocatable :: m
     real(wp) :: inf(4)
     integer :: id, st, i
-    ddsdde = 0.0_wp
-    nsub = 0
-    sig_start = sig
     call bad_model(props, id, st, inf, m)
     if (st /= HM_OK) then
+      ddsdde = 0.0_wp
+      nsub = 0
+      sig_start = sig
       do i = 1, size(status)
         status(i) = st
         info(:, i) = inf

@@ -146,6 +146,21 @@ subroutine hm_bench_batch(stress0, statev0, dstran, props, ntens, nstatv, nprops
   call bench_batch(stress0, statev0, dstran, props, npt, ncalls, mode, seconds, status)
 end subroutine hm_bench_batch
 
+!> Benchmark of the C entries on npt points of their own (hm_testing:bench_points): mode 0,
+!> npt hmicro_update calls; mode 1, one hmicro_update_batch call. Seconds per point.
+subroutine hm_bench_points(stress0, statev0, dstran, props, ntens, nstatv, nprops, npt, ncalls, &
+                           mode, seconds, status)
+  use hm_kinds, only: wp
+  use hm_testing, only: bench_points
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops, npt, ncalls, mode
+  real(wp), intent(in) :: stress0(ntens, npt), statev0(nstatv, npt), dstran(ntens, npt)
+  real(wp), intent(in) :: props(nprops)
+  real(wp), intent(out) :: seconds
+  integer, intent(out) :: status
+  call bench_points(stress0, statev0, dstran, props, ncalls, mode, seconds, status)
+end subroutine hm_bench_points
+
 !> The same points through one hmicro_update_batch call and through single hmicro_update calls
 !> (hm_testing:batch_compare), for a test to hold them bit for bit.
 subroutine hm_batch_compare(stress, statev, dstran, props, ntens, nstatv, nprops, npt, bst, bsv, &
