@@ -81,8 +81,10 @@ void hmicro_update(int ntens, int nstatv, int nprops, double *stress, double *st
 /*
  * npt independent points with the same PROPS, in one call. Arrays are contiguous, point after
  * point: stress[npt][ntens], statev[npt][nstatv], ddsdde[npt][ntens*ntens],
- * dstran[npt][ntens], status[npt]. Each point is updated exactly as by hmicro_update; a failed
- * point keeps its stress and state, and the others go on.
+ * dstran[npt][ntens], status[npt]. Each point is updated exactly as by hmicro_update (bit for
+ * bit); a failed point keeps its stress and state, and the others go on. What all points
+ * share is checked once (the layout, PROPS: a bad one refuses every point) and, for the
+ * H-model, its direction set is made once.
  */
 void hmicro_update_batch(int npt, int ntens, int nstatv, int nprops, double *stress,
                          double *statev, double *ddsdde, const double *dstran,
