@@ -107,8 +107,12 @@ contains
     end if
     ierr = 1
     ! (one point: nothing to share, and the work arrays would cost more than they save)
-    if (npt > 1) allocate (sig(6, npt), deps(6, npt), dd(6, 6, npt), info(4, npt), sig0(6, npt), &
-                           nsub(npt), stat=ierr)
+    if (npt > 1) allocate (sig(6, npt), stat=ierr)
+    if (ierr == 0) allocate (deps(6, npt), stat=ierr)
+    if (ierr == 0) allocate (dd(6, 6, npt), stat=ierr)
+    if (ierr == 0) allocate (info(4, npt), stat=ierr)
+    if (ierr == 0) allocate (sig0(6, npt), stat=ierr)
+    if (ierr == 0) allocate (nsub(npt), stat=ierr)
     if (ierr /= 0) then
       do i = 1, npt
         call umat_core(stress(:, i), statev(:, i), ddsdde(:, :, i), dstran(:, i), props, ndi, &

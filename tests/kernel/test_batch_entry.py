@@ -110,13 +110,15 @@ def _mixed_points(mat, ntens, npt, rng):
     stress[:3, 40] = -60e3
     big = [9, 33]                               # 1.5e-2: two sub-increments (DE_SUB 1e-2)
     dstran[:, big] *= 1.5e-2/np.max(np.abs(dstran[:, big]), axis=0)
-    refused = {}
-    dstran[1, 3] = np.nan;                      refused[3] = 10     # NaN increment
-    dstran[0, 7] = -2.0;                        refused[7] = 11     # above DE_MAX
-    statev[statev.shape[0] - 2, 11] = np.nan;   refused[11] = 28    # corrupt state
-    statev[HS_MODEL, 21] = 7.0;                 refused[21] = 28    # another model's state
+    # refusals: point -> status (hm_status)
+    dstran[1, 3] = np.nan                                   # NaN increment
+    dstran[0, 7] = -2.0                                     # above DE_MAX
+    statev[statev.shape[0] - 2, 11] = np.nan                # corrupt state
+    statev[HS_MODEL, 21] = 7.0                              # another model's state
+    refused = {3: 10, 7: 11, 11: 28, 21: 28}
     if plane and ntens == 6:
-        dstran[2, 27] = 1e-4;                   refused[27] = 27    # out-of-plane increment
+        dstran[2, 27] = 1e-4                                # out-of-plane increment
+        refused[27] = 27
     if mat.model != 0:
         statev[:, 45] = 0.0                                         # first call from tension
         stress[:3, 45] = 1e3

@@ -131,7 +131,7 @@ contains
     real(wp), intent(out), contiguous :: info(:, :)        !! details (4, npt)
     real(wp), intent(out), contiguous :: sig_start(:, :)   !! stress at the start (6, npt)
     type(hmod_params) :: par
-    real(wp), allocatable :: pn(:, :), w(:)
+    real(wp), allocatable :: pnw(:, :)
     real(wp) :: inf(4)
     integer :: i, st, ierr
 
@@ -145,12 +145,13 @@ contains
     end do
     if (st /= HM_OK) return
     ierr = 1
-    if (par%ncoh == 1) allocate (pn(par%ndir, 3), w(par%ndir), stat=ierr)
+    if (par%ncoh == 1) allocate (pnw(par%ndir, 4), stat=ierr)
     if (ierr == 0) then
-      call circle_directions(par%ndir, pn, w)
+      ! (columns 1-3: n (x) n, column 4: the weights)
+      call circle_directions(par%ndir, pnw(:, 1:3), pnw(:, 4))
       do i = 1, size(status)
         call hmod_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
-                             status(i), info(:, i), sig_start(:, i), pn, w)
+                             status(i), info(:, i), sig_start(:, i), pnw(:, 1:3), pnw(:, 4))
       end do
     else
       ! (renewal: its update makes its own directions)
