@@ -16,7 +16,7 @@ module mdir_model
   use mdir_props, only: MDIR_ID, mdir_params, mdir_params_from_props, mdir_prop_info, &
                         mdir_prop_range, MDIR_NPROPS, MDP_NDIR
   use mdir_state, only: mdir_nstatv, mdir_state_info, mdir_state_ok, MDIR_NHEADER, MDS_FRAC_SLIDE
-  use mdir_physics, only: microdir_init, microdir_update, microdir_substeps
+  use mdir_physics, only: microdir_init, microdir_update, microdir_substeps, MDIR_WORK_COLS
   implicit none
   private
 
@@ -34,6 +34,7 @@ module mdir_model
     procedure, nopass :: update => mdir_update
     procedure, nopass :: message => mdir_message
     procedure, nopass :: prop_range => mdir_prop_range
+    procedure :: update_batch => mdir_update_batch
   end type mdir_material
 
 contains
@@ -96,16 +97,80 @@ contains
     real(wp), intent(out) :: info(4)         !! details for the message
     real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     type(mdir_params) :: par
-    real(wp) :: sig0(6), sg(6), dd(6, 6), emax
-    real(wp), allocatable :: st(:)
-    integer :: need, bad, ierr
-    logical :: first
 
     sig_start = sig
     ddsdde = 0.0_wp
     nsub = 0
     call checked_params(props, par, status, info)
     if (status /= HM_OK) return
+    call mdir_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
+  end subroutine mdir_update
+
+  !> Many points with the same PROPS (hm_contract: update_batch): PROPS validated once, the work
+  !> arrays of the update (the state copy, the per-direction arrays) allocated once; every point
+  !> then as mdir_update makes it, bit for bit.
+  pure subroutine mdir_update_batch(self, props, statev, sig, deps, ddsdde, nsub, status, info, &
+                                    sig_start)
+    class(mdir_material), intent(in) :: self               !! the model
+    real(wp), intent(in) :: props(:)                       !! PROPS, shared by all points
+    real(wp), intent(inout), contiguous :: statev(:, :)    !! STATEV (NSTATV, npt)
+    real(wp), intent(inout), contiguous :: sig(:, :)       !! stress (6, npt), compression +
+    real(wp), intent(in), contiguous :: deps(:, :)         !! strain increment (6, npt)
+    real(wp), intent(out), contiguous :: ddsdde(:, :, :)   !! tangent (6, 6, npt)
+    integer, intent(out) :: nsub(:)                        !! sub-increments used, per point
+    integer, intent(out) :: status(:)                      !! HM_OK or an HM_ERR_* code, per point
+    real(wp), intent(out), contiguous :: info(:, :)        !! details (4, npt)
+    real(wp), intent(out), contiguous :: sig_start(:, :)   !! stress at the start (6, npt)
+    type(mdir_params) :: par
+    real(wp), allocatable :: st(:), wa(:, :)
+    integer, allocatable :: wia(:, :)
+    real(wp) :: inf(4)
+    integer :: i, stt, ierr
+
+    sig_start = sig
+    ddsdde = 0.0_wp
+    nsub = 0
+    call checked_params(props, par, stt, inf)
+    do i = 1, size(status)
+      status(i) = stt
+      info(:, i) = inf
+    end do
+    if (stt /= HM_OK) return
+    allocate (st(mdir_nstatv(par%ndir)), stat=ierr)
+    if (ierr == 0) allocate (wa(par%ndir, MDIR_WORK_COLS), stat=ierr)
+    if (ierr == 0) allocate (wia(par%ndir, 3), stat=ierr)
+    do i = 1, size(status)
+      if (ierr == 0) then
+        call mdir_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
+                             status(i), info(:, i), sig_start(:, i), st, wa, wia)
+      else
+        call mdir_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
+                             status(i), info(:, i), sig_start(:, i))
+      end if
+    end do
+  end subroutine mdir_update_batch
+
+  !> mdir_update on validated parameters; with the work arrays of a batch (st: the state copy,
+  !> at least mdir_nstatv entries; wa, wia: microdir_update's), else allocated here.
+  pure subroutine mdir_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start, &
+                                  st, wa, wia)
+    type(mdir_params), intent(in) :: par     !! validated parameters
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see mdir_state)
+    real(wp), intent(inout) :: sig(6)        !! stress, compression positive
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: ddsdde(6, 6)  !! consistent tangent d sig / d deps (zero on entry)
+    integer, intent(inout) :: nsub           !! sub-increments used (zero on entry)
+    integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
+    real(wp), intent(inout) :: info(4)       !! details for the message
+    real(wp), intent(inout) :: sig_start(6)  !! stress at the start of the increment (sig on entry)
+    real(wp), intent(inout), optional, contiguous :: st(:)     !! work: the state copy
+    real(wp), intent(inout), optional, contiguous :: wa(:, :)  !! work of microdir_update
+    integer, intent(inout), optional, contiguous :: wia(:, :)  !! work of microdir_update
+    real(wp), allocatable :: st0(:)
+    real(wp) :: emax
+    integer :: need, bad, ierr
+    logical :: first
+
     need = mdir_nstatv(par%ndir)
     emax = 0.0_wp
     if (all(finite(deps))) emax = strain_emax(deps)
@@ -120,14 +185,43 @@ contains
         return
       end if
     end if
+    if (present(st)) then
+      call mdir_update_on(par, need, first, statev, sig, deps, ddsdde, nsub, status, info, &
+                          sig_start, st(1:need), wa, wia)
+      return
+    end if
     ! The update works on a copy of the state it needs (not of the whole STATEV: a host may pass
     ! more), on the heap: this model's per-direction work arrays are large (mdir_physics).
-    allocate (st(need), stat=ierr)
+    allocate (st0(need), stat=ierr)
     if (ierr /= 0) then
       status = HM_ERR_NO_CONVERGENCE
       info = [0.0_wp, 0.0_wp, 0.0_wp, 1.0_wp]
       return
     end if
+    call mdir_update_on(par, need, first, statev, sig, deps, ddsdde, nsub, status, info, &
+                        sig_start, st0, wa, wia)
+  end subroutine mdir_update_par
+
+  !> The update of a call that passed the checks, on the state copy st (need entries): the
+  !> first call's initial state, the update, its finiteness check, then the commit.
+  pure subroutine mdir_update_on(par, need, first, statev, sig, deps, ddsdde, nsub, status, info, &
+                                 sig_start, st, wa, wia)
+    type(mdir_params), intent(in) :: par     !! validated parameters
+    integer, intent(in) :: need              !! STATEV entries of the model
+    logical, intent(in) :: first             !! the state is to be built
+    real(wp), intent(inout) :: statev(:)     !! STATEV (see mdir_state)
+    real(wp), intent(inout) :: sig(6)        !! stress, compression positive
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: ddsdde(6, 6)  !! consistent tangent d sig / d deps (zero on entry)
+    integer, intent(inout) :: nsub           !! sub-increments used (zero on entry)
+    integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
+    real(wp), intent(inout) :: info(4)       !! details for the message
+    real(wp), intent(inout) :: sig_start(6)  !! stress at the start of the increment
+    real(wp), intent(inout) :: st(need)      !! work: the state copy
+    real(wp), intent(inout), optional, contiguous :: wa(:, :)  !! work of microdir_update
+    integer, intent(inout), optional, contiguous :: wia(:, :)  !! work of microdir_update
+    real(wp) :: sig0(6), sg(6), dd(6, 6)
+
     st = statev(1:need)
     if (first) then
       if (.not. all(finite(sig))) then
@@ -142,7 +236,7 @@ contains
       sig_start = sg
     end if
 
-    call microdir_update(par, deps, st, sg, dd, status, info)
+    call microdir_update(par, deps, st, sg, dd, status, info, wa, wia)
     if (status /= HM_OK) return
     if (.not. (all(finite(sg)) .and. all(finite(dd)) .and. mdir_state_ok(st, par%ndir, par%mu) == 0)) then
       status = HM_ERR_NO_CONVERGENCE
@@ -155,7 +249,7 @@ contains
     ddsdde = dd
     statev(1:need) = st
     status = HM_OK
-  end subroutine mdir_update
+  end subroutine mdir_update_on
 
   !> Messages of the microdirectional model (MODEL = 2) where they differ from the H-model's.
   function mdir_message(status, info, props) result(msg)

@@ -57,6 +57,8 @@ module mdir_physics
                         WA_FR = 84, WA_DFDC = 85, WA_SG = 86, WA_COLS = 86
 
   public :: microdir_init, microdir_update, microdir_substeps, microdir_fabric
+  !> columns of microdir_update's real work array (one row a direction)
+  integer, parameter, public :: MDIR_WORK_COLS = WA_COLS
   public :: cone_axis
 
 contains
@@ -226,7 +228,7 @@ contains
   !> quantity a column: loops over the directions that vectorise), on the heap: they hold about
   !> 90 values a direction (210 KiB at NDIR = 295), and the stack of a host thread stays small
   !> (two allocations a call, negligible beside the per-direction work of this model).
-  pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info)
+  pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info, wa, wia)
     type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(inout) :: statev(:)     !! state (see mdir_state)
@@ -234,6 +236,10 @@ contains
     real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK (HM_ERR_NO_CONVERGENCE: no memory)
     real(wp), intent(out) :: info(4)         !! 0 (info(4) = 1: the allocation failed)
+    !> work arrays (par%ndir, MDIR_WORK_COLS) and (par%ndir, 3) given by the caller (a batch of
+    !> points allocates them once), else allocated here
+    real(wp), intent(inout), optional, contiguous :: wa(:, :)
+    integer, intent(inout), optional, contiguous :: wia(:, :)
     real(wp), allocatable :: a(:, :)
     integer, allocatable :: ia(:, :)
     integer :: nd, ierr
@@ -242,6 +248,11 @@ contains
     sig = 0.0_wp
     ddsdde = 0.0_wp
     nd = par%ndir
+    if (present(wa) .and. present(wia)) then
+      call md_work(par, deps, statev, sig, ddsdde, nd, wa, wia)
+      status = HM_OK
+      return
+    end if
     allocate (a(nd, WA_COLS), stat=ierr)
     if (ierr == 0) allocate (ia(nd, 3), stat=ierr)
     if (ierr /= 0) then
@@ -249,6 +260,20 @@ contains
       info(4) = 1.0_wp
       return
     end if
+    call md_work(par, deps, statev, sig, ddsdde, nd, a, ia)
+    status = HM_OK
+  end subroutine microdir_update
+
+  !> md_directions on the columns of the work arrays a, ia.
+  pure subroutine md_work(par, deps, statev, sig, ddsdde, nd, a, ia)
+    type(mdir_params), intent(in) :: par     !! parameters
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: statev(:)     !! state (see mdir_state)
+    real(wp), intent(out) :: sig(6)          !! new stress, compression positive
+    real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
+    integer, intent(in) :: nd                !! number of directions
+    real(wp), intent(inout) :: a(nd, WA_COLS)  !! work space
+    integer, intent(inout) :: ia(nd, 3)      !! work space
     call md_directions(par, deps, statev, sig, ddsdde, nd, a(:, WA_RULE + 1:WA_RULE + 10), &
                        a(:, WA_Q + 1:WA_Q + 18), a(:, WA_DV + 1:WA_DV + 3), &
                        a(:, WA_Z + 1:WA_Z + 3), a(:, WA_ZN + 1:WA_ZN + 3), &
@@ -258,8 +283,7 @@ contains
                        a(:, WA_OM), a(:, WA_JOM), a(:, WA_EF), a(:, WA_EP), a(:, WA_CLO), &
                        a(:, WA_CHI), a(:, WA_RDC), a(:, WA_FR), a(:, WA_DFDC), a(:, WA_SG), &
                        ia(:, 1), ia(:, 2), ia(:, 3))
-    status = HM_OK
-  end subroutine microdir_update
+  end subroutine md_work
 
   !> The update of microdir_update on its work arrays (one direction a row; every argument
   !> after nd is work space, in no particular state on entry).
