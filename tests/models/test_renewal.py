@@ -52,7 +52,7 @@ def test_layout_and_names():
     names = mat.statev_names
     assert names[7] == "COSA_1_001" and names[7 + 36] == "COSA_2_001"
     assert names[7 + 5*108] == "W_1_001" and names[-1] == "W_3_036"
-    assert mat.prop_names[-2:] == ["LAMBDA_H", "ALPHA_BIRTH"]
+    assert mat.prop_names[-3:] == ["LAMBDA_H", "ALPHA_BIRTH", "RENEW_RULE"]
 
 
 def test_weights_follow_the_law():
@@ -202,3 +202,150 @@ def test_renewal_changes_the_residual_state():
     assert eta[300] > 0.9 and dv < -0.3
     eta, dv = _drained(51.0, 100e3)
     assert eta[300] > 0.5 and abs(dv) < 0.05
+
+
+# --- RENEW_RULE (PROPS 13): births at the packing's void ratio (1), open hexagons lost
+# first (2); docs/critical_state.md#birth-rules-tried
+
+def _opened_then_reversed(rule, reverse=3):
+    """A point after 100 increments of a dilative path (contractive directions renewed, their
+    renewed cohorts partly open) and `reverse` increments of the reversed path, in which the
+    renewed directions are dilative with open and closed cohorts side by side."""
+    packing = rule & 1
+    mat = renewal(alpha_birth=0.0 if packing else 51.0, renew_rule=rule)
+    point = loaded(mat, 100, (-1e-3, 2e-3 if packing else 1.1e-3, 0.0, 1e-4))
+    for _ in range(reverse):
+        point.update(np.array([2e-4, -2e-4, 0.0, 0.0]))
+    return point
+
+
+def _mixed_dilative(point, deps):
+    """Directions that are dilative under deps and hold both open and closed cohorts."""
+    mat = point.material
+    n = mat.ndir
+    names = mat.statev_names
+    blk = lambda b: point.statev[names.index(f"{b}_1_001"):][:3*n].reshape(3, n)
+    w, s, l2 = blk("W"), blk("SINA"), blk("L2")
+    op = (w > 0) & (0.5*l2/s >= 2.0*mat.rg)
+    th = np.pi*np.arange(n)/n
+    en = -(np.cos(th)**2*deps[0] + np.sin(th)**2*deps[1] + np.sin(th)*np.cos(th)*deps[3])
+    return int(np.sum((en < 0) & op.any(axis=0) & ((w > 0) & ~op).any(axis=0)))
+
+
+def test_renew_rule_props():
+    """RENEW_RULE is PROPS 13, written only when it is not 0 (rule 0 keeps the 12 entries);
+    rule 0 in a 13-entry PROPS is bit-identical to the 12-entry one."""
+    mat = renewal()
+    assert len(mat.props) == 12
+    mat1 = renewal(alpha_birth=0.0, renew_rule=1)
+    assert len(mat1.props) == 13 and mat1.props[12] == 1.0
+    assert hmicro.HModel.from_props(mat1.props) == mat1
+    p13 = np.concatenate([mat.props, [0.0]])
+    d = np.array([-1e-3, 6e-4, 0.0, 1e-4])
+    out = []
+    for props in (mat.props, p13):
+        s = np.array([-2e5, -2e5, -2e5, 0.0])
+        stv = np.zeros(mat.nstatv)
+        for _ in range(30):
+            assert _kernel.hm_update(s, stv, d, props, 3, 1)[2] == 0
+        out.append((s, stv))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+
+
+@pytest.mark.parametrize("value, alpha_birth, lam", [
+    (4.0, 0.0, 10.0), (1.5, 0.0, 10.0), (-1.0, 0.0, 10.0), (np.nan, 0.0, 10.0),
+    (1.0, 51.0, 10.0), (3.0, 51.0, 10.0), (2.0, 51.0, 0.0)])
+def test_bad_renew_rule_is_refused(value, alpha_birth, lam):
+    """RENEW_RULE outside {0, 1, 2, 3}, a packing rule (1, 3) with ALPHA_BIRTH > 0, or a rule
+    without renewal (LAMBDA_H = 0) is refused naming RENEW_RULE and its range; STRESS and
+    STATEV are left as they came."""
+    props = renewal(alpha_birth=0.0, renew_rule=1).props.copy()
+    props[10], props[11], props[12] = lam, alpha_birth, value
+    stress = np.array([-2e5, -2e5, -2e5, 0.0])
+    statev = np.zeros(7 + 18*36)
+    s, stv, status, info = _call(props, stress, statev, np.array([-1e-4, 0, 0, 0]))
+    assert status != 0
+    assert np.array_equal(s, stress) and np.array_equal(stv, statev)
+    msg = K.message(status, info, props)
+    assert "RENEW_RULE" in msg and "range" in msg, msg
+
+
+def test_packing_void_ratio_is_kinematic():
+    """With RENEW_RULE = 1 STATEV 4 is the packing's void ratio: (1 + e0) exp(-eps_v) - 1 of
+    the total strain, to round-off, whatever the births (the grains are conserved)."""
+    mat = renewal(alpha_birth=0.0, renew_rule=1)
+    point = hmicro.MaterialPoint(mat, p0=200e3)
+    e0 = point.statev[3]
+    ev = 0.0
+    for d in [(-1e-3, 6e-4, 0.0, 1e-4)]*40 + [(-5e-4, 9e-4, 0.0, -2e-4)]*40:
+        point.update(np.array(d))
+        ev -= d[0] + d[1]          # compression positive
+    assert point.statev[3] == pytest.approx((1.0 + e0)*np.exp(-ev) - 1.0, rel=1e-12)
+    assert e0 == pytest.approx(0.4989, abs=1e-4)
+
+
+@pytest.mark.parametrize("rule", [1, 2, 3])
+def test_tangent_with_renew_rule(rule):
+    """DDSDDE equals a central finite difference of the update (h = 1e-8, 1e-6 relative) with
+    each RENEW_RULE, on a reversed path where the loss rule 2 acts (renewed directions now
+    dilative, holding open and closed cohorts)."""
+    point = _opened_then_reversed(rule)
+    deps = np.array([2e-4, -2e-4, 0.0, 2e-5])
+    assert _mixed_dilative(point, deps) > 0
+    assert_tangent(point, deps, rtol=1e-6)
+
+
+def test_loss_rule_acts_only_where_open_and_closed_meet():
+    """Rule 2 differs from rule 0 only where a dilative direction holds both open and closed
+    cohorts. In drained compression that happens only briefly near the start (in the
+    dilative directions the cohorts with weight are then all open): q/p moves by less than
+    1e-3 and eps_v by less than 1e-5 over 40 %. On a reversed path, where the renewed
+    directions turn dilative with open and closed cohorts, the stress changes."""
+    a = lab.drained_biaxial(renewal(), p0=200e3, axial_strain=0.4, steps=400)
+    b = lab.drained_biaxial(renewal(renew_rule=2), p0=200e3, axial_strain=0.4, steps=400)
+    assert np.max(np.abs(a.q/a.p - b.q/b.p)[1:]) < 1e-3
+    assert np.max(np.abs(a.volumetric_strain - b.volumetric_strain)) < 1e-5
+    assert not np.array_equal(a.q, b.q)
+    x, y = _opened_then_reversed(0, 20), _opened_then_reversed(2, 20)
+    assert np.max(np.abs(x.stress - y.stress)) > 1e-3*np.max(np.abs(x.stress))
+
+
+@pytest.mark.parametrize("rule", [1, 2])
+def test_increment_size_with_renew_rule(rule):
+    """Along a 4 % path (and a reversal for rule 2) increments of 1e-3 and 1e-4 give
+    stresses within 2 % (the birth angle and the loss fractions come from the state at the
+    start of the increment: first order in the increment, like the merge)."""
+    mat = renewal(alpha_birth=0.0 if rule == 1 else 51.0, renew_rule=rule)
+    path = [np.array([-1e-3, 1.1e-3, 0, 1e-4])]*40 + [np.array([5e-4, -5e-4, 0, 0])]*8
+    a = hmicro.MaterialPoint(mat, p0=200e3)
+    b = hmicro.MaterialPoint(mat, p0=200e3)
+    worst = 0.0
+    for d in path:
+        a.update(d)
+        for _ in range(10):
+            b.update(d/10)
+        worst = max(worst, np.max(np.abs(a.stress - b.stress))/np.max(np.abs(b.stress)))
+    assert worst <= 2e-2, f"worst relative difference {worst:.2e}"
+
+
+def _end_state(alpha0, rule_kw, p0=100e3, strain=0.6):
+    m = renewal(alpha0=alpha0, **rule_kw)
+    r = lab.drained_biaxial(m, p0=p0, axial_strain=strain, steps=int(round(1000*strain)))
+    ea, ev = np.abs(r.data["axial_strain"]), r.data["volumetric_strain"]
+    e = (1.0 + r.data["void_ratio"][0])*np.exp(-ev) - 1.0
+    i = int(np.argmin(np.abs(ea - (strain - 0.1))))
+    eta = r.data["q"]/r.data["p"]
+    return e[-1], (ev[-1] - ev[i])/(ea[-1] - ea[i]), float(np.mean(eta[i:]))
+
+
+def test_packing_rule_forgets_the_initial_density():
+    """Drained compression at 100 kPa to 60 % from alpha_0 = 42.8 and 50 deg (e0 = 0.50 and
+    0.60): with births at a fixed 51 deg the end void ratios stay 0.03 or more apart; with
+    births at the packing's void ratio they end within 0.003, at constant volume
+    (|deps_v/deps_1| < 0.01 over 50-60 %) and the same q/p within 0.03."""
+    fixed = [_end_state(a0, dict(alpha_birth=51.0)) for a0 in (42.8, 50.0)]
+    assert fixed[1][0] - fixed[0][0] > 0.03
+    pack = [_end_state(a0, dict(alpha_birth=0.0, renew_rule=1)) for a0 in (42.8, 50.0)]
+    assert abs(pack[1][0] - pack[0][0]) < 3e-3
+    assert all(abs(dv) < 1e-2 for _, dv, _ in pack)
+    assert abs(pack[1][2] - pack[0][2]) < 0.03

@@ -5,7 +5,7 @@ module hmod_physics
   use hm_kinds, only: wp, pi, finite
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
-  use hmod_props, only: hmod_params, HMOD_ID
+  use hmod_props, only: hmod_params, HMOD_ID, RENEW_PACKING, RENEW_LOSS_OPEN
   use hm_checks, only: S_INIT, S_MODEL, S_NDIR
   use hmod_state, only: HS_VOID, HS_FRAC_SLIDE, HS_FRAC_OPEN, HS_NSUB, &
                       HB_COSA, HB_SINA, HB_T1, HB_L1, HB_L2, HB_W, hmod_block_start
@@ -406,12 +406,14 @@ contains
   !> the number of hexagons follows d omega/omega = LAMBDA_H deps_nn, integrated exactly over
   !> the increment [choice: exponential, so that the weights depend on the total strain of a
   !> monotonic path only, whatever the increments]:
-  !> - deps_nn < 0 (dilative): every cohort keeps the fraction exp(LAMBDA_H deps_nn) [choice:
-  !>   the prototype's, hexagons are lost whatever their state];
+  !> - deps_nn < 0 (dilative): the weight Omega (1 - exp(LAMBDA_H deps_nn)) is lost, by
+  !>   default the same fraction from every cohort [choice: the prototype's, hexagons are lost
+  !>   whatever their state], with RENEW_LOSS_OPEN from the open cohorts first (loss_fractions);
   !> - deps_nn > 0 (contractive): the cohorts keep their weight and new hexagons of weight
   !>   Omega (exp(LAMBDA_H deps_nn) - 1) are born at the end of the increment (Omega: the
   !>   direction's total weight), both contacts just touching, T1 = 0, at the opening angle
-  !>   of birth_angle (ALPHA_BIRTH, or from the void ratio when ALPHA_BIRTH = 0).
+  !>   of birth_angle (ALPHA_BIRTH, or from a void ratio when ALPHA_BIRTH = 0: that of the
+  !>   hexagons carrying force, or with RENEW_PACKING that of the packing, STATEV 4).
   !> Every cohort is solved as the paper model's hexagons (Eqs 9-20, sub-increments and
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
@@ -435,6 +437,7 @@ contains
     real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
     logical :: opn(par%ndir*par%ncoh)
     real(wp) :: enk(par%ndir), wb(par%ndir), ek(par%ndir), gk(par%ndir)
+    real(wp) :: fh(par%ndir*par%ncoh), gh(par%ndir*par%ncoh)
     real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
     real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
@@ -489,9 +492,15 @@ contains
       if (enk(k) /= 0.0_wp) ek(k) = expm_small(par%lambda_h*enk(k))
       if (enk(k) < 0.0_wp) gk(k) = par%lambda_h
     end do
+    ! survival factor fh of every hexagon over the increment and gh = d log(fh)/d en
+    call loss_fractions(par, statev, enk, ek, gk, fh, gh)
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
-    if (par%alpha_birth == 0.0_wp) eb = closed_void_ratio(par, statev, w)
+    if (iand(par%renew_rule, RENEW_PACKING) /= 0) then
+      eb = statev(HS_VOID)
+    else if (par%alpha_birth == 0.0_wp) then
+      eb = closed_void_ratio(par, statev, w)
+    end if
     call birth_angle(par, eb, cb, sb)
 
     do coh = 1, nc
@@ -517,7 +526,7 @@ contains
             gc(i) = statev(ic + h); gs(i) = statev(is + h); gt(i) = statev(it + h)
             gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
             gw(i) = w(k); gwt(i) = statev(iw + h)
-            gf(i) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp); gg(i) = gk(k)
+            gf(i) = fh(h); gg(i) = gh(h)
           end do
           call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
                                breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
@@ -589,8 +598,8 @@ contains
           do i = 1, nk
             k = k0 + i - 1
             h = (coh - 1)*n + k
-            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
-            g = gk(k)
+            f = fh(h)
+            g = gh(h)
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(h) = bc(i)*fix
             sn(h) = bsn(i)*fix
@@ -638,8 +647,8 @@ contains
           et = tr - en
           wold = statev(iw + h)
           ! survival factor of the cohort and d log(factor)/d en
-          f = merge(ek(k), 1.0_wp, en < 0.0_wp)
-          g = gk(k)
+          f = fh(h)
+          g = gh(h)
           e1 = expm_small(-en*rm)
           e2 = expm_small(-et*rm)
           c = statev(ic + h)
@@ -792,13 +801,97 @@ contains
     statev(il1 + 1:il1 + nh) = l1n
     statev(il2 + 1:il2 + nh) = l2n
     statev(iw + 1:iw + nh) = wn
-    ! void ratio: the number-weighted mean hexagon area (Eq. 24 generalised)
-    statev(HS_VOID) = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
+    if (iand(par%renew_rule, RENEW_PACKING) /= 0) then
+      ! void ratio of the packing: the grains are conserved, the area follows the strain
+      ! (exactly, as l1 l2 of every hexagon does)
+      statev(HS_VOID) = (1.0_wp + statev(HS_VOID))*expm_small(-tr) - 1.0_wp
+    else
+      ! void ratio: the number-weighted mean hexagon area (Eq. 24 generalised)
+      statev(HS_VOID) = asum/(wsum*2.0_wp*pi*par%rg**2) - 1.0_wp
+    end if
     statev(HS_FRAC_SLIDE) = min(1.0_wp, fs/wsum)
     statev(HS_FRAC_OPEN) = min(1.0_wp, fo/wsum)
     statev(HS_NSUB) = real(m, wp)
     status = HM_OK
   end subroutine hmodel_update_renew
+
+  !> Survival factor fh over the increment of every hexagon (direction k, cohort c: entry
+  !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent. Contractive directions
+  !> keep their hexagons (fh = 1, gh = 0). In a dilative direction the weight
+  !> Omega (1 - exp(LAMBDA_H deps_nn)) is lost (Omega: the direction's total weight):
+  !> - RENEW_RULE without RENEW_LOSS_OPEN: every cohort loses the same fraction
+  !>   (fh = exp(LAMBDA_H deps_nn), gh = LAMBDA_H) [choice: the prototype's];
+  !> - with RENEW_LOSS_OPEN: from the open cohorts first (contact 1 open at the start of the
+  !>   increment, d1 >= 2 r_g: they carry no force), in proportion to their weights; the
+  !>   closed cohorts lose only the rest, if the open weight does not suffice, in proportion
+  !>   [choice, docs/critical_state.md#birth-rules-tried: a hexagon disappears when its
+  !>   contacts are lost; a hexagon that carries force in a dilative direction must first be
+  !>   stretched open. The state at the start of the increment decides (first order in the
+  !>   increment, like the births)]. A direction whose cohorts are all open or all closed
+  !>   loses in proportion.
+  pure subroutine loss_fractions(par, statev, enk, ek, gk, fh, gh)
+    type(hmod_params), intent(in) :: par  !! parameters
+    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in) :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
+    real(wp), intent(in) :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
+    real(wp), intent(in) :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
+    real(wp), intent(out) :: fh(:)      !! survival factor per hexagon (-)
+    real(wp), intent(out) :: gh(:)      !! d log(fh)/d deps_nn per hexagon (-)
+    real(wp) :: om, wo, wc, ls, x
+    logical :: op(par%ncoh)
+    integer :: n, nh, k, coh, h, is, il2, iw
+    n = par%ndir
+    nh = n*par%ncoh
+    do coh = 1, par%ncoh
+      do k = 1, n
+        h = (coh - 1)*n + k
+        fh(h) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+        gh(h) = gk(k)
+      end do
+    end do
+    if (iand(par%renew_rule, RENEW_LOSS_OPEN) == 0) return
+    is = hmod_block_start(HB_SINA, nh) - 1
+    il2 = hmod_block_start(HB_L2, nh) - 1
+    iw = hmod_block_start(HB_W, nh) - 1
+    do k = 1, n
+      if (.not. enk(k) < 0.0_wp) cycle
+      om = 0.0_wp
+      wo = 0.0_wp
+      do coh = 1, par%ncoh
+        h = (coh - 1)*n + k
+        x = statev(iw + h)
+        om = om + x
+        ! contact 1 open: d1 = l2/(2 sin(alpha)) >= 2 r_g
+        op(coh) = x > 0.0_wp .and. 0.5_wp*statev(il2 + h) >= par%d0*statev(is + h)
+        if (op(coh)) wo = wo + x
+      end do
+      wc = om - wo
+      if (.not. (wo > 0.0_wp .and. wc > 0.0_wp)) cycle
+      ls = om*(1.0_wp - ek(k))
+      do coh = 1, par%ncoh
+        h = (coh - 1)*n + k
+        if (wo > ls) then
+          ! the open cohorts lose ls: W (1 - ls/wo); d/d en of ls is -Omega LAMBDA_H ek
+          if (op(coh)) then
+            fh(h) = (wo - ls)/wo
+            gh(h) = om*par%lambda_h*ek(k)/(wo - ls)
+          else
+            fh(h) = 1.0_wp
+            gh(h) = 0.0_wp
+          end if
+        else
+          ! the open cohorts are lost; the closed ones keep Omega ek between them
+          if (op(coh)) then
+            fh(h) = 0.0_wp
+            gh(h) = 0.0_wp
+          else
+            fh(h) = om*ek(k)/wc
+            gh(h) = par%lambda_h
+          end if
+        end if
+      end do
+    end do
+  end subroutine loss_fractions
 
   !> Void ratio of the hexagons that carry force (both contacts closed or contact 2 open with
   !> contact 1 closed: N1 > 0 or N2 > 0), weighted by w_k W_ck, in the state at the start of the
@@ -837,9 +930,13 @@ contains
   end function closed_void_ratio
 
   !> Opening angle of the hexagons born: ALPHA_BIRTH, or (ALPHA_BIRTH = 0) the angle at which
-  !> a just-touching hexagon has the mean area of the hexagons that carry force, i.e. their
-  !> void ratio e (closed_void_ratio) [choice, docs/critical_state.md#birth-rules-tried: new contacts
-  !> form in the packing as it is, so a new hexagon is as dense as the load-bearing skeleton]:
+  !> a just-touching hexagon has the void ratio e: that of the hexagons that carry force
+  !> (closed_void_ratio) [choice, docs/critical_state.md#birth-rules-tried: new contacts
+  !> form in the packing as it is, so a new hexagon is as dense as the load-bearing skeleton],
+  !> or with RENEW_PACKING the packing's, (1 + e0) exp(-eps_v) - 1 [choice: the same
+  !> argument with the density of the whole packing, the only void ratio that is a property of
+  !> the grains and the volume, not of the hexagon description; at the start it gives alpha_0,
+  !> the angle the initial hexagons were built with]:
   !> area 2 d0^2 sin(a)(1 + cos(a)) = 2 pi rg^2 (1 + e), i.e. sin(a)(1 + cos(a)) = pi (1 + e)/4,
   !> solved on (0, 60] deg where the left side increases; a looser e than the just-touching
   !> hexagon at 60 deg allows (e > 0.654) gives 60 deg, a denser one than at 20 deg gives 20 deg.

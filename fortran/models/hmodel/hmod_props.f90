@@ -15,9 +15,15 @@
 !> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !> | 11    | LAMBDA_H| -              | hexagon renewal rate (0: off, the paper model)       | [0, 1000]        |
 !> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: from void ratio)   | 0, (0, 90)       |
+!> | 13    | RENEW_RULE | -           | renewal rule: 0 as below, +1 packing, +2 open losses | 0, 1, 2, 3       |
 !>
-!> PROPS 11 and 12 are optional [choice: decks written for the paper model keep working]: a
-!> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md).
+!> PROPS 11 to 13 are optional [choice: decks written for the paper model keep working]: a
+!> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md), one of 12
+!> as RENEW_RULE = 0. RENEW_RULE (docs/critical_state.md#birth-rules-tried) is the sum of
+!> RENEW_PACKING = 1 (births at the opening angle of a just-touching hexagon at the packing's
+!> void ratio, which STATEV 4 then tracks; needs ALPHA_BIRTH = 0) and RENEW_LOSS_OPEN = 2 (in
+!> dilative directions the open hexagons are lost first); 0 is the first rule (ALPHA_BIRTH,
+!> losses in proportion). It needs LAMBDA_H > 0.
 !>
 !> Angles are given in degrees at the boundary and converted to radians here, once.
 module hmod_props
@@ -33,9 +39,11 @@ module hmod_props
 
   integer, parameter, public :: HP_MODEL = 1, HP_KN = 2, HP_KT = 3, HP_PHI_G = 4, HP_ALPHA0 = 5, &
                                 HP_RG = 6, HP_NDIR = 7, HP_P0 = 8, HP_DE_SUB = 9, HP_DE_MAX = 10, &
-                                HP_LAMBDA_H = 11, HP_ALPHA_BIRTH = 12
-  integer, parameter, public :: HMOD_NPROPS = 12    !! PROPS entries the H-model reads
-  !> PROPS entries the H-model needs: the renewal entries 11, 12 may be left out (LAMBDA_H = 0)
+                                HP_LAMBDA_H = 11, HP_ALPHA_BIRTH = 12, HP_RENEW_RULE = 13
+  integer, parameter, public :: HMOD_NPROPS = 13    !! PROPS entries the H-model reads
+  !> bits of RENEW_RULE: births from the packing's void ratio; losses from the open hexagons first
+  integer, parameter, public :: RENEW_PACKING = 1, RENEW_LOSS_OPEN = 2
+  !> PROPS entries the H-model needs: the renewal entries 11-13 may be left out (LAMBDA_H = 0)
   integer, parameter, public :: HMOD_NPROPS_MIN = 10
   !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
   !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_birth);
@@ -47,9 +55,9 @@ module hmod_props
   real(wp), parameter, public :: HMOD_DE_SUB_DEFAULT = 1.0e-2_wp  !! default largest sub-increment
   character(len=PROP_NAME_LEN), parameter :: hm_names(HMOD_NPROPS) = [character(len=PROP_NAME_LEN) :: &
        'MODEL', 'KN', 'KT', 'PHI_G', 'ALPHA0', 'RG', 'NDIR', 'P0', 'DE_SUB', 'DE_MAX', &
-       'LAMBDA_H', 'ALPHA_BIRTH']
+       'LAMBDA_H', 'ALPHA_BIRTH', 'RENEW_RULE']
   character(len=PROP_UNIT_LEN), parameter :: hm_units(HMOD_NPROPS) = [character(len=PROP_UNIT_LEN) :: &
-       '-', 'force/length', 'force/length', 'deg', 'deg', 'length', '-', 'stress', '-', '-', '-', 'deg']
+       '-', 'force/length', 'force/length', 'deg', 'deg', 'length', '-', 'stress', '-', '-', '-', 'deg', '-']
   character(len=PROP_DESC_LEN), parameter :: hm_descs(HMOD_NPROPS) = [character(len=PROP_DESC_LEN) :: &
        'model id: 1 = H-microdirectional (2D, plane strain)', &
        'normal contact stiffness k_n (Eqs 17-18), > 0', &
@@ -62,7 +70,8 @@ module hmod_props
        'largest strain sub-increment, 0 selects the default 1e-2; at least DE_MAX/10000', &
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
        'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
-       'opening angle of new hexagons, in (0, 90); 0: from the load-bearing void ratio']
+       'opening angle of new hexagons, in (0, 90); 0: from the load-bearing void ratio', &
+       'renewal rule: 0; +1 births at the packing void ratio; +2 open hexagons lost first']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hmod_params
@@ -81,6 +90,7 @@ module hmod_props
     real(wp) :: lambda_h = 0.0_wp !! hexagon renewal rate (-), 0: off
     real(wp) :: alpha_birth = 0.0_wp !! opening angle of new hexagons (rad), 0: from the void ratio
     integer :: ncoh = 1           !! cohorts per direction: 1 (no renewal) or NCOH_RENEW
+    integer :: renew_rule = 0     !! RENEW_RULE: sum of RENEW_PACKING, RENEW_LOSS_OPEN (0: neither)
   end type hmod_params
 
   public :: hmod_params_from_props, hmod_prop_info, hmod_prop_range
@@ -102,7 +112,7 @@ contains
     type(hmod_params), intent(out) :: par     !! validated parameters
     integer, intent(out) :: status          !! HM_OK or an HM_ERR_* code
     integer, intent(out) :: bad             !! offending PROPS index (0 if none)
-    real(wp) :: x, lam, ab
+    real(wp) :: x, lam, ab, rr
 
     call check_model_props(props, HMOD_ID, HMOD_NPROPS_MIN, status, bad)
     if (status /= HM_OK) return
@@ -115,6 +125,8 @@ contains
     ab = 0.0_wp
     if (size(props) >= HP_LAMBDA_H) lam = props(HP_LAMBDA_H)
     if (size(props) >= HP_ALPHA_BIRTH) ab = props(HP_ALPHA_BIRTH)
+    rr = 0.0_wp
+    if (size(props) >= HP_RENEW_RULE) rr = props(HP_RENEW_RULE)
 
     status = HM_ERR_BAD_PARAMETER
     par%model = HMOD_ID
@@ -133,6 +145,10 @@ contains
     if (.not. substeps_ok(props(HP_DE_SUB), HMOD_DE_SUB_DEFAULT, props(HP_DE_MAX))) return
     bad = HP_LAMBDA_H;    if (.not. (lam >= 0.0_wp .and. lam <= LAMBDA_MAX)) return
     bad = HP_ALPHA_BIRTH; if (.not. (ab >= 0.0_wp .and. ab < 90.0_wp)) return
+    bad = HP_RENEW_RULE
+    if (.not. (rr == 0.0_wp .or. rr == 1.0_wp .or. rr == 2.0_wp .or. rr == 3.0_wp)) return
+    if (rr /= 0.0_wp .and. lam == 0.0_wp) return
+    if (iand(nint(rr), RENEW_PACKING) /= 0 .and. ab /= 0.0_wp) return
     bad = 0
     status = HM_OK
 
@@ -140,6 +156,7 @@ contains
     par%alpha_birth = ab*deg
     par%ncoh = 1
     if (lam > 0.0_wp) par%ncoh = NCOH_RENEW
+    par%renew_rule = nint(rr)
     par%kn = props(HP_KN)
     par%kt = props(HP_KT)
     par%mu = tan(props(HP_PHI_G)*deg)
@@ -177,6 +194,8 @@ contains
       txt = 'must be in [0, 1000] (0: no hexagon renewal, the paper model)'
     case (HP_ALPHA_BIRTH)
       txt = 'must be 0 (births from the void ratio of the hexagons carrying force) or in (0, 90) deg'
+    case (HP_RENEW_RULE)
+      txt = 'must be 0, 1, 2 or 3 (1 and 3 need ALPHA_BIRTH = 0; 1-3 need LAMBDA_H > 0)'
     case default
       txt = 'must be finite'
     end select

@@ -121,8 +121,9 @@ class MaterialBase:
         for (name, _unit, _desc), v in zip(cls.prop_table(), props):
             if name != "MODEL":
                 kw[cls._KEYWORDS.get(name, name.lower())] = float(v)
-        if "ndir" in kw:
-            kw["ndir"] = int(kw["ndir"])
+        for key in ("ndir", "renew_rule"):
+            if key in kw:
+                kw[key] = int(kw[key])
         return cls(**kw)
 
     @classmethod

@@ -42,11 +42,17 @@ class HModel(MaterialBase):
     alpha_birth : float
         Opening angle (deg) of the hexagons born in contractive directions when lambda_h > 0;
         0: the angle of a just-touching hexagon as dense as the hexagons carrying force.
+    renew_rule : int
+        Renewal rule when lambda_h > 0 (docs/critical_state.md#birth-rules-tried), the sum of
+        1 (births at the angle of a just-touching hexagon at the packing's void ratio,
+        (1 + e0) exp(-eps_v) - 1, which STATEV 4 then holds; needs alpha_birth = 0) and 2 (in
+        dilative directions the open hexagons are lost first); 0 (the default) is neither.
 
     Notes
     -----
     Any consistent units: SI (N/m, m, Pa) or the paper's (kN/m, m, kPa).
-    With ``lambda_h = alpha_birth = 0`` PROPS has the paper model's 10 entries.
+    With ``lambda_h = alpha_birth = 0`` PROPS has the paper model's 10 entries, with
+    ``renew_rule = 0`` 12.
     """
 
     kn: float
@@ -60,6 +66,7 @@ class HModel(MaterialBase):
     de_max: float = 0.0
     lambda_h: float = 0.0
     alpha_birth: float = 0.0
+    renew_rule: int = 0
     _nstatv: int = field(init=False, repr=False, compare=False)
 
     model = MODEL_HMICRO
@@ -78,8 +85,10 @@ class HModel(MaterialBase):
         # the paper model keeps its 10 entries (decks unchanged); renewal adds LAMBDA_H and
         # ALPHA_BIRTH
         names = [row[0] for row in self.prop_table()]
-        if self.lambda_h == 0 and self.alpha_birth == 0:
-            names = [n for n in names if n not in ("LAMBDA_H", "ALPHA_BIRTH")]
+        if self.renew_rule == 0:
+            names = [n for n in names if n != "RENEW_RULE"]
+            if self.lambda_h == 0 and self.alpha_birth == 0:
+                names = [n for n in names if n not in ("LAMBDA_H", "ALPHA_BIRTH")]
         return names
 
     @property
