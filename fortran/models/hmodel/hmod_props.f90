@@ -71,7 +71,7 @@ module hmod_props
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
        'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
        'opening angle of new hexagons, in (0, 90); 0: from the load-bearing void ratio', &
-       'renewal rule: 0; +1 births at the packing void ratio; +2 open hexagons lost first']
+       'renewal rule: 0; +1 births at packing void ratio; +2 open hexagons lost first']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hmod_params
