@@ -63,3 +63,16 @@ def test_pressure_enters_only_through_p_over_kn(lam):
     m = hmicro.HModel.paper_table2(ndir=36, lambda_h=lam, alpha_birth=51.0 if lam else 0.0)
     c = lab.drained_biaxial(m, p0=400e3, axial_strain=0.2, steps=200)
     assert np.max(a.q/a.p) - np.max(c.q/c.p) > 0.05
+
+
+def test_beyond_study_writes_every_rule(tmp_path):
+    """``hmicro paper --beyond``'s drained and undrained study (hmicro.paper.beyond): both
+    figures and one table row per rule, density and pressure, the packing rule included."""
+    from hmicro.paper import beyond
+    from hmicro.paper.renewal import BEYOND_RULES
+    text = beyond(tmp_path, axial_strain=0.2, steps=100)
+    for name in ("beyond_drained.png", "beyond_undrained.png", "beyond_results.md"):
+        assert (tmp_path/name).stat().st_size > 1000
+    assert "births at the packing void ratio" in BEYOND_RULES
+    for label in BEYOND_RULES:
+        assert text.count(f"| {label} |") == 12, label
