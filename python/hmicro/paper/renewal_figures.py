@@ -54,7 +54,8 @@ def _slope_v(res, a: float, b: float) -> float:
 
 def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENEWAL_RULE[1],
                     ndir: int = 90, per10: int = 1000, strain: float = 0.4,
-                    p0: float = 200e3, quick: bool = False) -> RenewalRuns:
+                    p0: float = 200e3, quick: bool = False,
+                    renew_rule: int = 0) -> RenewalRuns:
     """Run Figs 9, 10, 12, 14 and 15 with the paper model (Table 2) and with renewal.
 
     Parameters
@@ -72,6 +73,9 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         Confining pressure of Figs 9-12 and 15 (Pa).
     quick : bool
         36 directions, 250 increments per 10 %, coarse critical R (tests).
+    renew_rule : int
+        RENEW_RULE of the renewed model (0: births at ``alpha_birth``; 1: at the packing's
+        void ratio, with ``alpha_birth = 0``; docs/critical_state.md#birth-rules-tried).
 
     Returns
     -------
@@ -83,9 +87,10 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         ndir, per10 = 36, 250
     mats = {MODELS[0]: HModel.paper_table2(ndir=ndir),
             MODELS[1]: HModel.paper_table2(ndir=ndir, lambda_h=lambda_h,
-                                           alpha_birth=alpha_birth)}
+                                           alpha_birth=alpha_birth, renew_rule=renew_rule)}
     out = RenewalRuns(mats, settings=dict(ndir=ndir, per10=per10, strain=strain, p0=p0,
-                                          lambda_h=lambda_h, alpha_birth=alpha_birth))
+                                          lambda_h=lambda_h, alpha_birth=alpha_birth,
+                                          renew_rule=renew_rule))
     n = int(round(per10*strain/0.1))
     for key, mat in mats.items():
         R, num = {}, {}
@@ -138,6 +143,11 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         num["critical_R_10"] = critical_R(mat, p0, 0.10, per10, hi=-0.5, tol=tol)
         num["critical_R_5"] = critical_R(mat, p0, 0.05, per10//2, hi=-0.5, tol=tol)
     return out
+
+
+def _rule_text(s: dict) -> str:
+    """', RENEW_RULE = n' when the rule is not 0 (the text of rule 0 is unchanged)."""
+    return f", RENEW_RULE = {s['renew_rule']}" if s.get("renew_rule", 0) else ""
 
 
 def _pair(rr: RenewalRuns, fmt) -> tuple[str, str]:
@@ -207,7 +217,8 @@ def renewal_markdown(rr: RenewalRuns) -> str:
         "",
         f"Table 2, {s['ndir']} directions, {s['per10']} increments per 10 % axial strain, "
         f"p0 = {s['p0']/1e3:.0f} kPa unless stated; renewal: LAMBDA_H = {s['lambda_h']:g}, "
-        f"ALPHA_BIRTH = {s['alpha_birth']:g} deg. Soil convention (compression positive).",
+        f"ALPHA_BIRTH = {s['alpha_birth']:g} deg{_rule_text(s)}. Soil convention "
+        "(compression positive).",
         "",
         "| figure | quantity | paper | paper model | with renewal |",
         "|---|---|---|---|---|",
@@ -257,7 +268,7 @@ def renewal_figures(out: str | Path, rr: RenewalRuns | None = None,
     rr = rr or compute_renewal()
     s = rr.settings
     files = []
-    sub = f" (LAMBDA_H = {s['lambda_h']:g}, ALPHA_BIRTH = {s['alpha_birth']:g} deg)"
+    sub = f" (LAMBDA_H = {s['lambda_h']:g}, ALPHA_BIRTH = {s['alpha_birth']:g} deg{_rule_text(s)})"
 
     def titles(ax, what):
         ax[0].set_title(f"{what}: paper model", fontsize=9)
