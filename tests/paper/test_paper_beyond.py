@@ -42,11 +42,12 @@ def test_files_and_table(runs, tmp_path):
     assert text.count("\n| Fig.") >= 12
 
 
-@pytest.mark.parametrize("lam", [0.0, 10.0])
-def test_pressure_enters_only_through_p_over_kn(lam):
+@pytest.mark.parametrize("lam, ab, rule", [(0.0, 0.0, 0), (10.0, 51.0, 0), (10.0, 0.0, 1)])
+def test_pressure_enters_only_through_p_over_kn(lam, ab, rule):
     """The H-model's one force scale is the contact stiffness: at twice the confining pressure
     with kn and kt doubled the drained path is the same in q/p and in volumetric strain (to
-    round-off), with and without renewal. Hence M(p) at fixed constants is M(p/kn)
+    round-off), with and without renewal, births at 51 deg or at the packing's void ratio.
+    Hence M(p) at fixed constants is M(p/kn)
     (docs/critical_state.md#why-m-depends-on-the-pressure-and-what-removes-it)."""
     import numpy as np
     import hmicro
@@ -54,13 +55,13 @@ def test_pressure_enters_only_through_p_over_kn(lam):
     runs = []
     for f in (1.0, 2.0):
         m = hmicro.HModel.paper_table2(ndir=36, kn=1e6*f, kt=5e5*f, lambda_h=lam,
-                                       alpha_birth=51.0 if lam else 0.0)
+                                       alpha_birth=ab, renew_rule=rule)
         runs.append(lab.drained_biaxial(m, p0=100e3*f, axial_strain=0.2, steps=200))
     a, b = runs
     np.testing.assert_allclose(b.q/b.p, a.q/a.p, rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(b.volumetric_strain, a.volumetric_strain, rtol=1e-8, atol=1e-12)
     # and the pressure does matter at fixed kn: the peak q/p falls from 100 to 400 kPa
-    m = hmicro.HModel.paper_table2(ndir=36, lambda_h=lam, alpha_birth=51.0 if lam else 0.0)
+    m = hmicro.HModel.paper_table2(ndir=36, lambda_h=lam, alpha_birth=ab, renew_rule=rule)
     c = lab.drained_biaxial(m, p0=400e3, axial_strain=0.2, steps=200)
     assert np.max(a.q/a.p) - np.max(c.q/c.p) > 0.05
 
