@@ -92,10 +92,11 @@ def test_tangent_with_renewal_through_sub_increments():
     assert point.nsub > 1
 
 
-def test_rotation_by_a_grid_angle_is_exact():
+@pytest.mark.parametrize("kw", [{}, dict(alpha_birth=0.0, renew_rule=1), dict(renew_rule=2)])
+def test_rotation_by_a_grid_angle_is_exact(kw):
     """Rotating the frame by k pi/ndir permutes the hexagons and their cohorts: the stress is
-    the rotated stress to round-off."""
-    mat = renewal()
+    the rotated stress to round-off (every RENEW_RULE)."""
+    mat = renewal(**kw)
     d = np.array([-1e-3, 6e-4, 0.0, 1e-4])
     beta = 7*np.pi/36
     a = loaded(mat, 40, d)
