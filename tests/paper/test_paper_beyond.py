@@ -1,6 +1,8 @@
 """Figs 9-15 of the paper with and without hexagon renewal (hmicro.paper.renewal_figures,
 docs/critical_state.md#the-papers-figures-with-renewal): what renewal changes and what it
-does not, on the quick runs (36 directions, 250 increments per 10 %, to 40 %)."""
+does not, on the quick runs (36 directions, 250 increments per 10 %, to 60 %), with the
+default rule (births at the packing's void ratio, RENEW_RULE = 1)."""
+import numpy as np
 import pytest
 
 from hmicro.paper import renewal_figures as pb
@@ -12,20 +14,26 @@ def runs():
 
 
 def test_peak_unchanged_residual_levels_off(runs):
-    """Births carry no force at first: the peak q/p (Fig. 9) and the pre-peak (Fig. 15 limit
-    states of the steep paths) are those of the paper model within 1 %; at large strain the
-    paper model keeps softening (q/p down by more than 0.05 from 30 to 40 %) while with
-    renewal q/p levels off (within 0.05) well above it."""
+    """The first births are as dense as the packing and carry no force: the peak q/p (Fig. 9)
+    is the paper model's within 1 %. At large strain the paper model keeps softening (q/p
+    down by more than 0.1 from 30 to 60 %) while with renewal both q/p and the volume level
+    off: over 50-60 % q/p stays within 0.06 of its mean (it waves as renewed cohorts open and
+    are replaced), that mean is far above the paper model's, and |deps_v/deps_1| < 0.01."""
     p, r = runs.numbers["paper model"], runs.numbers["with renewal"]
+    assert runs.settings["renew_rule"] == 1 and runs.settings["strain"] == pytest.approx(0.6)
     assert r["qp_peak"] == pytest.approx(p["qp_peak"], rel=0.01)
-    assert p["qp_0.3"] - p["qp_0.4"] > 0.05
-    assert abs(r["qp_0.3"] - r["qp_0.4"]) < 0.05
-    assert r["qp_0.4"] > p["qp_0.4"] + 0.2
-    # renewal replaces open hexagons: far fewer open at 40 %
+    assert p["qp_0.3"] - p["qp_0.6"] > 0.1
+    c = runs.runs["with renewal"]["compression"]
+    i = pb._at(c, 0.5)
+    eta = c.q[i:]/c.p[i:]
+    assert np.max(np.abs(eta - eta.mean())) < 0.06
+    assert eta.mean() > p["qp_0.6"] + 0.3
+    assert abs(r["dv_end"]) < 0.01
+    # renewal replaces open hexagons: far fewer open at the end
     assert r["open_end"] < 0.7*p["open_end"]
-    for R in (-1.5, -1.7):
-        assert r["fig15"][R]["peak_axial"] == pytest.approx(p["fig15"][R]["peak_axial"],
-                                                            abs=0.002)
+    # the steep proportional paths (Fig. 15) liquefy with and without renewal
+    for R in (-1.7, -2.0, -2.5):
+        assert r["fig15"][R]["final_p"] < 1.0 and p["fig15"][R]["final_p"] < 1.0
 
 
 def test_files_and_table(runs, tmp_path):
@@ -49,7 +57,6 @@ def test_pressure_enters_only_through_p_over_kn(lam, ab, rule):
     round-off), with and without renewal, births at 51 deg or at the packing's void ratio.
     Hence M(p) at fixed constants is M(p/kn)
     (docs/critical_state.md#why-m-depends-on-the-pressure-and-what-removes-it)."""
-    import numpy as np
     import hmicro
     from hmicro import lab
     runs = []

@@ -5,9 +5,10 @@ of both models.
 ``hmicro paper --beyond --out DIR`` calls :func:`renewal_figures` (after
 :func:`hmicro.paper.beyond`). Both models are Table 2 with the same directions and increments as
 ``hmicro paper`` (90 directions, 1000 increments per 10 % axial strain); the renewed model adds
-``lambda_h`` and ``alpha_birth`` (default: the best rule of docs/critical_state.md, births at
-51 deg, LAMBDA_H = 10). The runs go further than the paper's figures (to 40 % axial strain) so
-that the residual state shows. Nothing is fitted.
+``lambda_h``, ``alpha_birth`` and ``renew_rule`` (default: the best rule of
+docs/critical_state.md, births at the packing's void ratio, RENEW_RULE = 1, LAMBDA_H = 10).
+The runs go further than the paper's figures (to 60 % axial strain) so that the residual
+state shows. Nothing is fitted.
 """
 from __future__ import annotations
 
@@ -24,8 +25,9 @@ from .runs import FIG15_R, critical_R
 __all__ = ["RENEWAL_RULE", "RenewalRuns", "compute_renewal", "renewal_markdown",
            "renewal_figures"]
 
-#: the renewal rule of the comparison: (lambda_h, alpha_birth in deg)
-RENEWAL_RULE = (10.0, 51.0)
+#: the renewal rule of the comparison: (lambda_h, alpha_birth in deg, renew_rule); the
+#: packing rule (docs/critical_state.md#birth-rules-tried) needs alpha_birth = 0
+RENEWAL_RULE = (10.0, 0.0, 1)
 #: confining pressures of Fig. 14 (Pa)
 FIG14_P0 = (100e3, 200e3, 300e3, 400e3)
 #: the two models compared (keys of RenewalRuns.runs and .numbers)
@@ -52,10 +54,16 @@ def _slope_v(res, a: float, b: float) -> float:
                  / (abs(res.axial_strain[j]) - abs(res.axial_strain[i])))
 
 
+def _mean_qp(res, a: float) -> float:
+    """Mean q/p from axial strain a to the end of the run."""
+    i = _at(res, a)
+    return float(np.mean(res.q[i:]/res.p[i:]))
+
+
 def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENEWAL_RULE[1],
-                    ndir: int = 90, per10: int = 1000, strain: float = 0.4,
+                    ndir: int = 90, per10: int = 1000, strain: float = 0.6,
                     p0: float = 200e3, quick: bool = False,
-                    renew_rule: int = 0) -> RenewalRuns:
+                    renew_rule: int = RENEWAL_RULE[2]) -> RenewalRuns:
     """Run Figs 9, 10, 12, 14 and 15 with the paper model (Table 2) and with renewal.
 
     Parameters
@@ -103,7 +111,7 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         num["qp_peak"] = float(eta[i])
         num["peak_at"] = float(c.axial_strain[i])
         num["phi_peak"] = float(np.degrees(np.arcsin(eta[i]/2)))
-        for x in (0.1, 0.2, 0.3, strain):
+        for x in sorted({0.1, 0.2, 0.3, 0.4, strain}):
             num[f"qp_{x:g}"] = float(eta[_at(c, x)])
         iv = int(np.argmax(c.volumetric_strain))
         num["max_contraction"] = float(c.volumetric_strain[iv])
@@ -129,6 +137,8 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
                for r in (R[f"p{p/1e3:.0f}"] for p in FIG14_P0)]
         qend = [float(r.q[-1]/r.p[-1]) for r in (R[f"p{p/1e3:.0f}"] for p in FIG14_P0)]
         num["fig14_peak"], num["fig14_10"], num["fig14_end"] = pk, q10, qend
+        # M: the mean q/p over the last 10 % of axial strain (q/p waves with renewal)
+        num["fig14_M"] = [_mean_qp(R[f"p{p/1e3:.0f}"], strain - 0.1) for p in FIG14_P0]
         # Fig. 15: proportional strain paths, limit states, critical R
         f15 = {}
         for r_ in FIG15_R:
@@ -148,6 +158,10 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
 def _rule_text(s: dict) -> str:
     """', RENEW_RULE = n' when the rule is not 0 (the text of rule 0 is unchanged)."""
     return f", RENEW_RULE = {s['renew_rule']}" if s.get("renew_rule", 0) else ""
+
+
+def _qp_at(st: float) -> list[float]:
+    return sorted({0.1, 0.2, 0.3, 0.4, st})
 
 
 def _pair(rr: RenewalRuns, fmt) -> tuple[str, str]:
@@ -179,9 +193,9 @@ def renewal_markdown(rr: RenewalRuns) -> str:
          *_pair(rr, lambda n: f"{100*n['peak_at']:.2f} %")),
         ("Fig. 9", "peak q/p (friction angle)", "31 deg",
          *_pair(rr, lambda n: f"{n['qp_peak']:.3f} ({n['phi_peak']:.1f} deg)")),
-        ("Fig. 9/14", f"q/p at 10 / 20 / 30 / {pc}", "residual, about 1 (30 deg)",
-         *_pair(rr, lambda n: f"{n['qp_0.1']:.3f} / {n['qp_0.2']:.3f} / {n['qp_0.3']:.3f} / "
-                              f"{n[f'qp_{st:g}']:.3f}")),
+        ("Fig. 9/14", "q/p at " + " / ".join(f"{100*x:.0f}" for x in _qp_at(st)) + " %",
+         "residual, about 1 (30 deg)",
+         *_pair(rr, lambda n: " / ".join(f"{n[f'qp_{x:g}']:.3f}" for x in _qp_at(st)))),
         ("Fig. 10", "contraction then dilation", "yes",
          *_pair(rr, lambda n: f"max contraction {100*n['max_contraction']:.3f} % at "
                               f"{100*n['max_contraction_at']:.2f} %; eps_v = "
@@ -202,6 +216,9 @@ def renewal_markdown(rr: RenewalRuns) -> str:
          *_pair(rr, lambda n: rng(n["fig14_10"]))),
         ("Fig. 14", f"q/p at {pc} at 100 / 200 / 300 / 400 kPa", "(beyond the figure)",
          *_pair(rr, lambda n: " / ".join(f"{x:.3f}" for x in n["fig14_end"]))),
+        ("Fig. 14", f"M, the mean q/p over {100*st - 10:.0f}-{pc}, at 100 / 200 / 300 / "
+         "400 kPa", "(beyond the figure)",
+         *_pair(rr, lambda n: " / ".join(f"{x:.3f}" for x in n["fig14_M"]))),
         ("Fig. 15", "critical R (paths to 10 % / 5 %)", "-1.2",
          *_pair(rr, lambda n: f"{n['critical_R_10']:.2f} / {n['critical_R_5']:.2f}")),
         ("Fig. 15", f"R = {min(FIG15_R):g}: p at 10 %", "stresses vanish (liquefaction)",
