@@ -159,6 +159,21 @@ py.extension_module('_kernel',
   install: true,
 )
 
+# ----------------------- hmicro._point: the compiled entry of a material point -----
+# A small CPython extension in C (python/hmicro/_point.c) over the bind(C) entry hmicro_update:
+# MaterialPoint's calls without f2py's argument parsing, and points whose arrays live in
+# memory the extension owns (MaterialPoint.compiled()). NumPy's C API for the array checks.
+py.extension_module('_point',
+  'python/hmicro/_point.c',
+  include_directories: [inc_np, include_directories('include')],
+  c_args: arch_args + ['-DNPY_NO_DEPRECATED_API=NPY_1_9_API_VERSION'],
+  link_with: hm_core_lib,
+  dependencies: py_dep,
+  link_language: 'fortran',
+  subdir: 'hmicro',
+  install: true,
+)
+
 # ------------------- test-only module hmicro._testing (-Dtesting=true) -------
 # Benchmark loops, the plain explicit speed references (fortran/testing/hm_reference.f90) and test
 # hooks: compiled with the kernel's flags in the same build, never part of the kernel library.
@@ -244,4 +259,5 @@ custom_target('abaqus_single_file',
 install_subdir('python/hmicro',
   install_dir: py.get_install_dir(),
   exclude_directories: ['__pycache__'],
+  exclude_files: ['_point.c'],       # compiled above into hmicro._point
 )

@@ -13,7 +13,7 @@ __all__ = ["MaterialPoint"]
 _LAYOUT = {4: (3, 1), 6: (3, 3)}
 _trial = K.trial
 _trial_into = K.trial_into
-_ndarray = np.ndarray
+_Point = K.Point
 
 
 class MaterialPoint:
@@ -94,14 +94,25 @@ class MaterialPoint:
         self.ddsdde = np.zeros((ntens, ntens), order="F")
         self.nsub = 0
         self._shape = (ntens,)
-        self._info = np.zeros(4)       # the kernel's details of a refusal (hm_trial writes them)
+        self._engine()
         # The first call builds the state from the stress and applies a zero increment.
         self.update(np.zeros(ntens))
 
+    def _engine(self) -> None:
+        """The compiled entry of this point (``_c``, hmicro._point over hmicro_update), with
+        the kernel's details of a refusal in its ``info`` (``_info``, which the f2py entries
+        write too). Its sizes are the point's; a state of another size or type is left to
+        the f2py entries (which convert it, or refuse it with the kernel's message)."""
+        self._c = _Point(self._props, self.ntens, max(1, self.statev.size))
+        self._info = self._c.info
+
     # ------------------------------------------------------------------ updates --
-    # The two updates call the compiled entry directly (K.trial, hm_trial: it copies the
-    # state and returns new arrays): checked here is only what the kernel does not check
-    # itself, the shape of dstrain, and that costs nothing for an ndarray of the right shape.
+    # The two updates call the C entry (self._c, hmicro._point): it checks the increment
+    # (float64, NTENS entries, or a list or tuple of numbers) and the point's stress and STATEV
+    # (float64, contiguous, their sizes), copies the state and calls the kernel, with no
+    # Python in between. Anything it does not take (an integer or float32 increment, a state
+    # that is not float64) goes the f2py way (K.trial, hm_trial), which converts it as numpy
+    # does or refuses it as before: the same results bit for bit, the same errors.
     def update(self, dstrain: ArrayLike, commit: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """One UMAT call with the Voigt strain increment ``dstrain``.
 
@@ -115,10 +126,13 @@ class MaterialPoint:
         With ``commit=False`` the point is left unchanged (a trial for Newton iterations).
         Raises a :class:`~hmicro.KernelError` subclass on failure; the point is then unchanged.
         """
-        if type(dstrain) is not _ndarray or dstrain.shape != self._shape:
+        try:
+            stress, statev, ddsdde, nsub, status = self._c.trial_from(self.stress, self.statev,
+                                                                      dstrain)
+        except (TypeError, ValueError):
             dstrain = self._dstrain(dstrain)
-        stress, statev, ddsdde, nsub, status = _trial(self.stress, self.statev, dstrain,
-                                                      self._props, self._info)
+            stress, statev, ddsdde, nsub, status = _trial(self.stress, self.statev, dstrain,
+                                                          self._props, self._info)
         if status:
             self._refused(status)
         if commit:
@@ -142,27 +156,48 @@ class MaterialPoint:
         out : tuple of ndarray, optional
             (stress, ddsdde, statev) arrays to write the result into, for loops of many
             trials: float64, contiguous, shapes (NTENS,), (NTENS, NTENS) in Fortran order
-            (``np.empty((n, n), order="F")``) and (NSTATV,), not the point's own arrays. No
-            array is made then (when the call is refused they hold the start state). Without
-            ``out`` the three are new arrays.
+            (``np.empty((n, n), order="F")``) and (NSTATV,), sharing no memory with the
+            point's own arrays nor with each other. No array is made then (when the call is
+            refused they hold the start state). Without ``out`` the three are new arrays.
 
         Returns
         -------
         stress, ddsdde, statev : ndarray
             The new stress (tension positive), the consistent tangent and the state variables
             (``out`` itself when given).
+
+        See Also
+        --------
+        compiled : a point whose arrays live in compiled memory, for the fastest loops.
         """
-        if type(dstrain) is not _ndarray or dstrain.shape != self._shape:
-            dstrain = self._dstrain(dstrain)
         if out is None:
-            stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev, dstrain,
-                                                           self._props, self._info)
+            try:
+                stress, statev, ddsdde, _nsub, status = self._c.trial_from(self.stress,
+                                                                           self.statev, dstrain)
+            except (TypeError, ValueError):
+                stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev,
+                                                               self._dstrain(dstrain),
+                                                               self._props, self._info)
             if status:
                 self._refused(status)
             return stress, ddsdde, statev
+        try:
+            status = self._c.trial_into(self.stress, self.statev, dstrain, *out)
+        except (TypeError, ValueError):
+            status = self._trial_into(dstrain, out)
+        if status:
+            self._refused(status)
+        return out
+
+    def _trial_into(self, dstrain, out) -> int:
+        """trial(dstrain, out) the f2py way (hm_trial_into), for what the C entry refuses:
+        the errors of a bad ``out`` or ``dstrain``, or the call with a converted increment."""
         stress, ddsdde, statev = out
-        if stress is self.stress or statev is self.statev:
-            raise ValueError("trial: out must not hold the point's own stress or statev")
+        if any(isinstance(o, np.ndarray) and np.may_share_memory(o, x)
+               for o in (stress, ddsdde, statev) for x in (self.stress, self.statev)):
+            raise ValueError("trial: out must not share memory with the point's own stress "
+                             "or statev")
+        dstrain = self._dstrain(dstrain)
         try:
             _nsub, status = _trial_into(self.stress, self.statev, dstrain, self._props,
                                         self._info, stress, statev, ddsdde)
@@ -170,10 +205,8 @@ class MaterialPoint:
             n = self.ntens
             raise ValueError(f"trial: out must be float64 contiguous arrays (stress ({n},), "
                              f"ddsdde ({n}, {n}) in Fortran order, statev "
-                             f"({self.statev.size},)): {err}") from None
-        if status:
-            self._refused(status)
-        return out
+                             f"({self.statev.size},)), sharing no memory: {err}") from None
+        return status
 
     def _dstrain(self, dstrain) -> np.ndarray:
         """``dstrain`` as float64 NTENS-vector (ValueError for another shape)."""
@@ -185,6 +218,33 @@ class MaterialPoint:
     def _refused(self, status: int) -> None:
         """Raise the kernel's error for a refused call (the point is unchanged)."""
         K.check(status, self._info.copy(), self._props, "material point update")
+
+    def compiled(self) -> K.Point:
+        """This point's state in a compiled point, for loops of many increments.
+
+        The compiled point (:data:`hmicro.kernel.api.Point`) holds PROPS, its own copy of the
+        state and the outputs of a trial in memory it owns, seen from Python as NumPy views
+        that its calls update in place: ``c.update(dstrain)`` (the state), ``c.trial(dstrain)``
+        (``c.trial_stress``, ``c.trial_ddsdde``, ``c.trial_statev``; the state is kept) and
+        ``c.commit()`` (the last trial becomes the state). ``dstrain`` is a float64 array or
+        a list or tuple of NTENS numbers. No array is made per call and only ``dstrain`` is
+        checked: the cheapest way to call the kernel from Python, with the same results bit
+        for bit as :meth:`update` and :meth:`trial`.
+
+        Every call returns the kernel's status: 0, or the code of a refusal, after which the
+        state is as it was and ``hmicro.kernel.api.check(status, c.info, c.props)`` raises
+        the error :meth:`update` would raise. The views stay valid when the compiled point is
+        deleted; this point is not changed by it (``set_state(c.stress, c.statev, c.strain,
+        c.ddsdde)`` takes its state back).
+
+        Returns
+        -------
+        hmicro.kernel.api.Point
+            The compiled point in this point's state.
+        """
+        c = K.compiled_point(self._props, self.ntens, self.statev.size)
+        c.set_state(self.stress, self.statev, self.strain, self.ddsdde)
+        return c
 
     def set_state(self, stress: ArrayLike, statev: ArrayLike, strain: ArrayLike,
                   ddsdde: ArrayLike | None = None) -> None:
@@ -199,9 +259,19 @@ class MaterialPoint:
         """An independent copy (same material)."""
         new = object.__new__(MaterialPoint)
         new.__dict__.update(self.__dict__)
-        for key in ("stress", "statev", "strain", "ddsdde", "_info"):
+        for key in ("stress", "statev", "strain", "ddsdde"):
             setattr(new, key, getattr(self, key).copy())
+        new._engine()
+        new._info[:] = self._info
         return new
+
+    def __getstate__(self) -> dict:
+        # the compiled entry is not pickled: it is made again
+        return {k: v for k, v in self.__dict__.items() if k not in ("_c", "_info")}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._engine()
 
     # -------------------------------------------------------------- observables --
     def _header(self, name: str, what: str) -> float:

@@ -1,9 +1,9 @@
 """Thin, typed access to the compiled kernel (``hmicro._kernel``): string decoding and
 status codes turned into exceptions. No physics here.
 
-This is the one module of the package that imports ``hmicro._kernel``: every other module
-reaches the kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on
-them).
+This is the one module of the package that imports ``hmicro._kernel`` and ``hmicro._point``
+(the C entry of a material point over ``hmicro_update``): every other module reaches the
+kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on them).
 """
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _kernel
+from .. import _kernel, _point
 from .._errors import error_class
 
 __all__ = ["check", "message", "status_info", "prop_table",
            "state_row", "layout_of_props", "model_info", "models",
            "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
-           "update",
+           "update", "Point", "compiled_point",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
 
@@ -118,6 +118,31 @@ trial = _kernel.hm_trial
 #: stress_out, statev_out, ddsdde_out)`` returns (nsub, status); the three outputs (float64,
 #: contiguous, ``ddsdde_out`` Fortran-ordered NTENS x NTENS) are written, none is made.
 trial_into = _kernel.hm_trial_into
+
+
+#: The C entry of a material point (``hmicro._point.Point(props, ntens, nstatv)``, a thin
+#: layer over ``hmicro_update``): PROPS, a state (stress, statev, strain, ddsdde) and the outputs
+#: of a trial in memory it owns, seen as NumPy views; ``trial(dstrain)``, ``update(dstrain)``,
+#: ``commit()``, ``set_state(...)`` on its own state, ``trial_from(stress0, statev0, dstrain)``
+#: (the arguments and results of :data:`trial`) and ``trial_into(stress0, statev0, dstrain,
+#: stress, ddsdde, statev)`` from a given one. Every call returns the kernel's status; the
+#: details of a refusal are in its ``info`` (for :func:`check`). Arguments of another type or
+#: size are a TypeError or ValueError before the kernel is called. PROPS are not checked at
+#: creation: :func:`compiled_point` does.
+Point = _point.Point
+
+
+def compiled_point(props, ntens: int, nstatv: int | None = None) -> Point:
+    """A :data:`Point` for ``props``, validated once by the kernel (ConfigurationError when
+    they are not admissible or ``nstatv`` is fewer than the state variables they need;
+    default: that number)."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    need = nstatv_for(props)
+    nstatv = need if nstatv is None else int(nstatv)
+    if nstatv < need:
+        raise error_class("NSTATV")(f"compiled_point: nstatv = {nstatv}, the material needs "
+                                    f"{need} state variables", 23, "NSTATV", False)
+    return Point(props, int(ntens), nstatv)
 
 
 def update(stress, statev, dstrain, props, ndi: int, nshr: int):
