@@ -136,12 +136,13 @@ def test_figures_depend_on_runs_never_the_reverse():
 
 
 def test_one_module_imports_the_compiled_kernel():
-    users = sorted(n for n, deps in GRAPH.items() if "hmicro._kernel" in deps)
-    assert users == ["hmicro.kernel.api"]
+    for compiled in ("hmicro._kernel", "hmicro._point"):
+        users = sorted(n for n, deps in GRAPH.items() if compiled in deps)
+        assert users == ["hmicro.kernel.api"], compiled
 
 
 def test_the_kernel_layer_imports_nothing_above_it():
-    allowed = {"hmicro._kernel", "hmicro._errors", "hmicro.kernel", "hmicro.kernel.api",
+    allowed = {"hmicro._kernel", "hmicro._point", "hmicro._errors", "hmicro.kernel", "hmicro.kernel.api",
                "hmicro.kernel.layouts"}
     for name in ("hmicro.kernel", "hmicro.kernel.api", "hmicro.kernel.layouts"):
         assert GRAPH[name] <= allowed, (name, GRAPH[name] - allowed)
