@@ -285,10 +285,79 @@ static PyObject *Point_set_state(PointObject *self, PyObject *args, PyObject *kw
 
 /* ----------------------------------------------------- entries from a given state ------ */
 
+/* A start state argument: None for the point's own (stress: which = 0, statev: 1, strain: 2),
+ * else a contiguous float64 array of that size. */
+static double *state_arg(PointObject *self, PyObject *o, int which)
+{
+    static const char *names[] = {"stress0", "statev0", "strain0"};
+    double *own[] = {self->stress, self->statev, self->strain};
+    if (o == Py_None)
+        return own[which];
+    return get_array(o, which == 1 ? self->nstatv : self->ntens, 0, 0, names[which]);
+}
+
+PyDoc_STRVAR(update_from_doc,
+"update_from(stress0, statev0, strain0, dstrain) -> (status, stress, ddsdde, nsub)\n\n"
+"update(dstrain) from the given start state (None: the point's own; given arrays are\n"
+"copied into the point's state first, which therefore holds them when the call is\n"
+"refused). On success the state is the new one and stress and ddsdde are new arrays (copies\n"
+"of it, ddsdde in Fortran order); when refused they are None and nsub 0.");
+
+static PyObject *Point_update_from(PointObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double d[NTENS_MAX];
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "update_from(stress0, statev0, strain0, dstrain): 4 "
+                        "arguments");
+        return NULL;
+    }
+    const double *src[3];
+    for (int i = 0; i < 3; i++) {
+        src[i] = state_arg(self, args[i], i);
+        if (src[i] == NULL)
+            return NULL;
+    }
+    if (get_dstrain(args[3], self->ntens, d) < 0)
+        return NULL;
+    size_t n = (size_t)self->ntens, nn = n*n;
+    /* memmove: a given array may be a view of this point's own memory */
+    memmove(self->stress, src[0], sizeof(double)*n);
+    memmove(self->statev, src[1], sizeof(double)*(size_t)self->nstatv);
+    memmove(self->strain, src[2], sizeof(double)*n);
+    self->trial_ok = 0;
+    int nsub = 0;
+    int status = call_kernel(self, self->stress, self->statev, d, self->stress, self->statev,
+                             self->tddsdde, &nsub);
+    if (status != 0)
+        return Py_BuildValue("(iOOi)", status, Py_None, Py_None, 0);
+    memcpy(self->ddsdde, self->tddsdde, sizeof(double)*nn);
+    for (size_t i = 0; i < n; i++)
+        self->strain[i] = self->strain[i] + d[i];
+    self->nsub = nsub;
+    npy_intp dims[2] = {(npy_intp)n, (npy_intp)n};
+    PyObject *sc = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    PyObject *dc = PyArray_New(&PyArray_Type, 2, dims, NPY_DOUBLE, NULL, NULL, 0,
+                               NPY_ARRAY_F_CONTIGUOUS, NULL);
+    PyObject *res = PyTuple_New(4);
+    if (sc == NULL || dc == NULL || res == NULL) {
+        Py_XDECREF(sc);
+        Py_XDECREF(dc);
+        Py_XDECREF(res);
+        return NULL;
+    }
+    memcpy(PyArray_DATA((PyArrayObject *)sc), self->stress, sizeof(double)*n);
+    memcpy(PyArray_DATA((PyArrayObject *)dc), self->ddsdde, sizeof(double)*nn);
+    PyTuple_SET_ITEM(res, 0, PyLong_FromLong(0));
+    PyTuple_SET_ITEM(res, 1, sc);
+    PyTuple_SET_ITEM(res, 2, dc);
+    PyTuple_SET_ITEM(res, 3, PyLong_FromLong(nsub));
+    return res;
+}
+
 PyDoc_STRVAR(trial_from_doc,
 "trial_from(stress0, statev0, dstrain) -> (stress, statev, ddsdde, nsub, status)\n\n"
 "One UMAT call from the given state (float64 arrays of NTENS and NSTATV entries, left as\n"
-"they are) into three new arrays (ddsdde in Fortran order); the point's own state is not\n"
+"they are; None: the point's own) into three new arrays (ddsdde in Fortran order); the point's own state is not\n"
 "used. The arguments and results of hmicro._kernel.hm_trial; info gets the details.");
 
 static PyObject *Point_trial_from(PointObject *self, PyObject *const *args, Py_ssize_t nargs)
@@ -298,10 +367,10 @@ static PyObject *Point_trial_from(PointObject *self, PyObject *const *args, Py_s
         PyErr_SetString(PyExc_TypeError, "trial_from(stress0, statev0, dstrain): 3 arguments");
         return NULL;
     }
-    const double *s0 = get_array(args[0], self->ntens, 0, 0, "stress0");
+    const double *s0 = state_arg(self, args[0], 0);
     if (s0 == NULL)
         return NULL;
-    const double *v0 = get_array(args[1], self->nstatv, 0, 0, "statev0");
+    const double *v0 = state_arg(self, args[1], 1);
     if (v0 == NULL || get_dstrain(args[2], self->ntens, d) < 0)
         return NULL;
     npy_intp n = self->ntens, nv = self->nstatv, dims2[2] = {n, n};
@@ -350,8 +419,8 @@ static PyObject *Point_trial_into(PointObject *self, PyObject *const *args, Py_s
         return NULL;
     }
     npy_intp n = self->ntens, nv = self->nstatv;
-    const double *s0 = get_array(args[0], n, 0, 0, "stress0");
-    const double *v0 = s0 ? get_array(args[1], nv, 0, 0, "statev0") : NULL;
+    const double *s0 = state_arg(self, args[0], 0);
+    const double *v0 = s0 ? state_arg(self, args[1], 1) : NULL;
     double *s = v0 ? get_array(args[3], n, 0, 1, "out stress") : NULL;
     double *dd = s ? get_array(args[4], n, 1, 1, "out ddsdde") : NULL;
     double *v = dd ? get_array(args[5], nv, 0, 1, "out statev") : NULL;
@@ -526,6 +595,8 @@ static PyMethodDef Point_methods[] = {
      set_state_doc},
     {"trial_from", (PyCFunction)(void (*)(void))Point_trial_from, METH_FASTCALL, trial_from_doc},
     {"trial_into", (PyCFunction)(void (*)(void))Point_trial_into, METH_FASTCALL, trial_into_doc},
+    {"update_from", (PyCFunction)(void (*)(void))Point_update_from, METH_FASTCALL,
+     update_from_doc},
     {NULL, NULL, 0, NULL},
 };
 

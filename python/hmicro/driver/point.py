@@ -106,13 +106,69 @@ class MaterialPoint:
         self._c = _Point(self._props, self.ntens, max(1, self.statev.size))
         self._info = self._c.info
 
+    # ------------------------------------------------------------------- state --
+    # The state lives in the compiled entry's memory after an update through it: stress,
+    # statev, strain and ddsdde are then made (copied out) when they are first read, once per
+    # update, so that an update makes no array for the point itself. An array read or given
+    # (point.statev[i] = ..., point.stress = ...) is the state from then on, until the next
+    # update: each update leaves new arrays, as a plain attribute would be rebound, and the
+    # arrays read before keep their values.
+    @property
+    def stress(self) -> np.ndarray:
+        """Stress (tension positive, NTENS components, Voigt order)."""
+        s = self._s
+        if s is None:
+            s = self._s = self._c.stress.copy()
+        return s
+
+    @stress.setter
+    def stress(self, value: np.ndarray) -> None:
+        self._s = value
+
+    @property
+    def statev(self) -> np.ndarray:
+        """State variables (STATEV, the material's layout)."""
+        s = self._v
+        if s is None:
+            s = self._v = self._c.statev.copy()
+        return s
+
+    @statev.setter
+    def statev(self, value: np.ndarray) -> None:
+        self._v = value
+
+    @property
+    def strain(self) -> np.ndarray:
+        """Strain since the start (engineering shear, NTENS components)."""
+        s = self._e
+        if s is None:
+            s = self._e = self._c.strain.copy()
+        return s
+
+    @strain.setter
+    def strain(self, value: np.ndarray) -> None:
+        self._e = value
+
+    @property
+    def ddsdde(self) -> np.ndarray:
+        """Consistent tangent of the last update (NTENS x NTENS, Fortran order)."""
+        s = self._dd
+        if s is None:
+            s = self._dd = self._c.ddsdde.copy(order="F")
+        return s
+
+    @ddsdde.setter
+    def ddsdde(self, value: np.ndarray) -> None:
+        self._dd = value
+
     # ------------------------------------------------------------------ updates --
-    # The two updates call the C entry (self._c, hmicro._point): it checks the increment
-    # (float64, NTENS entries, or a list or tuple of numbers) and the point's stress and STATEV
-    # (float64, contiguous, their sizes), copies the state and calls the kernel, with no
-    # Python in between. Anything it does not take (an integer or float32 increment, a state
-    # that is not float64) goes the f2py way (K.trial, hm_trial), which converts it as numpy
-    # does or refuses it as before: the same results bit for bit, the same errors.
+    # The updates call the C entry (self._c, hmicro._point): it checks the increment (float64,
+    # NTENS entries, or a list or tuple of numbers) and the arrays of the state that Python
+    # holds (float64, contiguous, their sizes; None: the state in its own memory), and calls
+    # the kernel with no Python in between. Anything it does not take (an integer or float32
+    # increment, a state that is not float64) goes the f2py way (K.trial, hm_trial), which
+    # converts it as numpy does or refuses it as before: the same results bit for bit, the
+    # same errors.
     def update(self, dstrain: ArrayLike, commit: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """One UMAT call with the Voigt strain increment ``dstrain``.
 
@@ -126,24 +182,35 @@ class MaterialPoint:
         With ``commit=False`` the point is left unchanged (a trial for Newton iterations).
         Raises a :class:`~hmicro.KernelError` subclass on failure; the point is then unchanged.
         """
+        if not commit:
+            stress, ddsdde, _statev = self.trial(dstrain)
+            return stress, ddsdde
         try:
-            stress, statev, ddsdde, nsub, status = self._c.trial_from(self.stress, self.statev,
-                                                                      dstrain)
+            status, stress, ddsdde, nsub = self._c.update_from(self._s, self._v, self._e,
+                                                               dstrain)
         except (TypeError, ValueError):
-            dstrain = self._dstrain(dstrain)
-            stress, statev, ddsdde, nsub, status = _trial(self.stress, self.statev, dstrain,
-                                                          self._props, self._info)
+            return self._update_f2py(dstrain)
         if status:
             self._refused(status)
-        if commit:
-            self.stress = stress
-            self.statev = statev
-            self.strain = self.strain + dstrain
-            self.ddsdde = ddsdde
-            self.nsub = nsub
-            # the point keeps these arrays: the caller gets its own
-            return stress.copy(), ddsdde.copy(order="K")
+        # the state is in the compiled entry's memory now; the caller has its own copies
+        self._s = self._v = self._e = self._dd = None
+        self.nsub = nsub
         return stress, ddsdde
+
+    def _update_f2py(self, dstrain) -> tuple[np.ndarray, np.ndarray]:
+        """update(dstrain) the f2py way (hm_trial), for what the C entry does not take."""
+        dstrain = self._dstrain(dstrain)
+        stress, statev, ddsdde, nsub, status = _trial(self.stress, self.statev, dstrain,
+                                                      self._props, self._info)
+        if status:
+            self._refused(status)
+        self.stress = stress
+        self.statev = statev
+        self.strain = self.strain + dstrain
+        self.ddsdde = ddsdde
+        self.nsub = nsub
+        # the point keeps these arrays: the caller gets its own
+        return stress.copy(), ddsdde.copy(order="K")
 
     def trial(self, dstrain: ArrayLike, out: tuple[np.ndarray, np.ndarray, np.ndarray] |
               None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -172,8 +239,8 @@ class MaterialPoint:
         """
         if out is None:
             try:
-                stress, statev, ddsdde, _nsub, status = self._c.trial_from(self.stress,
-                                                                           self.statev, dstrain)
+                stress, statev, ddsdde, _nsub, status = self._c.trial_from(self._s, self._v,
+                                                                           dstrain)
             except (TypeError, ValueError):
                 stress, statev, ddsdde, _nsub, status = _trial(self.stress, self.statev,
                                                                self._dstrain(dstrain),
@@ -181,8 +248,9 @@ class MaterialPoint:
             if status:
                 self._refused(status)
             return stress, ddsdde, statev
+        stress, ddsdde, statev = out
         try:
-            status = self._c.trial_into(self.stress, self.statev, dstrain, *out)
+            status = self._c.trial_into(self._s, self._v, dstrain, stress, ddsdde, statev)
         except (TypeError, ValueError):
             status = self._trial_into(dstrain, out)
         if status:
@@ -266,8 +334,10 @@ class MaterialPoint:
         return new
 
     def __getstate__(self) -> dict:
-        # the compiled entry is not pickled: it is made again
-        return {k: v for k, v in self.__dict__.items() if k not in ("_c", "_info")}
+        # the compiled entry is not pickled (it is made again): the state goes as arrays
+        state = {k: v for k, v in self.__dict__.items() if k not in ("_c", "_info")}
+        state.update(_s=self.stress, _v=self.statev, _e=self.strain, _dd=self.ddsdde)
+        return state
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
