@@ -86,8 +86,12 @@ static int get_dstrain(PyObject *o, int ntens, double *d)
                 d[i] = PyFloat_AS_DOUBLE(x);
             } else if (PyLong_CheckExact(x) || PyFloat_Check(x)) {
                 d[i] = PyFloat_AsDouble(x);
-                if (d[i] == -1.0 && PyErr_Occurred())
+                if (d[i] == -1.0 && PyErr_Occurred()) {
+                    /* an int beyond the float range: TypeError like any other item not taken */
+                    PyErr_Clear();
+                    PyErr_SetString(PyExc_TypeError, "dstrain: an item is not a float64 number");
                     return -1;
+                }
             } else {
                 PyErr_SetString(PyExc_TypeError, "dstrain must be a float64 array or a list or "
                                 "tuple of floats and ints");

@@ -238,6 +238,36 @@ def test_material_point_takes_the_c_entry(mat, monkeypatch):
     out = (np.empty(4), np.empty((4, 4), order="F"), np.empty(pt.statev.size))
     assert _same(pt.trial(D), ref) and _same(pt.trial(list(D), out=out), ref)
     assert _same(pt.update(tuple(D), commit=False), ref[:2])
+    assert _same(pt.copy().update(D), ref[:2]) and _same(pt.copy().update(list(D)), ref[:2])
     assert calls == []
     z = pt.trial(np.zeros(4, dtype=int))
     assert calls == [K.trial] and _same(z, pt.trial(np.zeros(4)))
+
+
+def test_state_read_before_an_update_keeps_its_values(mat):
+    """The arrays of the state read before an update keep their values (each update leaves
+    new arrays, as rebinding attributes did); an array read or assigned is the state of the
+    next call (an in-place edit counts), also when that call is refused."""
+    pt = hmicro.MaterialPoint(mat, p0=P0)
+    hist = []
+    for _ in range(3):
+        pt.update(D)
+        hist.append((pt.stress, pt.statev, pt.strain, pt.ddsdde))
+    assert pt.stress is pt.stress
+    for a, b in zip(hist, hist[1:]):
+        assert not any(np.array_equal(x, y) or np.shares_memory(x, y) for x, y in zip(a, b))
+    assert np.array_equal(hist[-1][2], 3 * D) and hist[-1][3].flags.f_contiguous
+    # an in-place edit of the stress read from the point is the start of the next call
+    ref = pt.copy()
+    ref.set_state(pt.stress * 1.01, pt.statev, pt.strain)
+    pt.stress[:] = pt.stress * 1.01
+    assert _same(pt.trial(D), ref.trial(D))
+    assert _same(pt.update(D), ref.update(D))
+    assert _same((pt.stress, pt.statev, pt.strain), (ref.stress, ref.statev, ref.strain))
+    # an assigned STATEV is the state; a refused call keeps it
+    sv = pt.statev.copy()
+    sv[mat.layout.index("NDIR")] = 35.0
+    pt.statev = sv
+    with pytest.raises(hmicro.StateError):
+        pt.update(D)
+    assert pt.statev is sv and sv[mat.layout.index("NDIR")] == 35.0
