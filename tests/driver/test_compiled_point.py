@@ -271,3 +271,24 @@ def test_state_read_before_an_update_keeps_its_values(mat):
     with pytest.raises(hmicro.StateError):
         pt.update(D)
     assert pt.statev is sv and sv[mat.layout.index("NDIR")] == 35.0
+
+
+@pytest.mark.parametrize("ntens", [4, 6])
+def test_microdirectional_point_equals_f2py_entry(ntens):
+    """The 3D microdirectional model (NTENS = 6, and 4 for plane strain): the C entry's
+    updates and a compiled point's equal the f2py entry bit for bit on a loading path with
+    shear."""
+    mat = hmicro.MicroDirectional.paper_table1()
+    pt = hmicro.MaterialPoint(mat, p0=P0, ntens=ntens)
+    d = np.array([-4e-4, 1e-4, 1.2e-4, 5e-5, 3e-5, -2e-5][:ntens])
+    if ntens == 4:
+        d[3] = 5e-5
+    c = pt.compiled()
+    s, v, props, info = pt.stress.copy(), pt.statev.copy(), pt._props, np.zeros(4)
+    for _ in range(15):
+        s, v, dd, _nsub, status = K.trial(s, v, d, props, info)
+        assert status == 0
+        stress, ddsdde = pt.update(d)
+        assert c.update(d) == 0
+        assert _same((stress, pt.statev, ddsdde), (s, v, dd))
+        assert _same((c.stress, c.statev, c.ddsdde), (s, v, dd))
