@@ -106,12 +106,13 @@ def extension_dir() -> Path:
     return Path(_kernel.__file__).resolve().parent
 
 
-#: One UMAT call from a state that is left as it is (``hm_trial``, the entry of
-#: :class:`~hmicro.MaterialPoint`): ``trial(stress, statev, dstrain, props, info)`` returns
+#: One UMAT call from a state that is left as it is (``hm_trial``, the f2py entry that
+#: :class:`~hmicro.MaterialPoint` takes for what :data:`Point` does not: an increment or a
+#: state to convert first): ``trial(stress, statev, dstrain, props, info)`` returns
 #: (stress, statev, ddsdde, nsub, status), the first three new arrays; ``info`` (float64,
 #: 4 entries, the caller's buffer) receives the details of a refusal for :func:`check`.
 #: NTENS = 4 or 6, with NDI = 3 and NSHR = NTENS - 3. The compiled function itself, with no
-#: Python wrapper: it is the hot path of a material point.
+#: Python wrapper.
 trial = _kernel.hm_trial
 
 #: :data:`trial` into the caller's arrays: ``trial_into(stress, statev, dstrain, props, info,
