@@ -68,7 +68,7 @@ def build(src: Path, work: Path) -> Path:
     pkg = work / "pkg"
     shutil.copytree(src / "python" / "hmicro", pkg / "hmicro")
     for so in bdir.rglob("*.so"):
-        if so.name.startswith(("_kernel", "_testing", "libhmicro")):
+        if so.name.startswith(("_kernel", "_testing", "_point", "libhmicro")):
             shutil.copy(so, pkg / "hmicro" / so.name)
     return pkg
 
