@@ -154,7 +154,7 @@ contains
                              status(i), info(:, i), sig_start(:, i), pnw(:, 1:3), pnw(:, 4))
       end do
     else
-      ! (renewal: its update makes its own directions)
+      ! (renewal, whose update makes its own directions; or no memory for them)
       do i = 1, size(status)
         call hmod_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
                              status(i), info(:, i), sig_start(:, i))
