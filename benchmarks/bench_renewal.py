@@ -1,41 +1,77 @@
 """Cost of one UMAT call with hexagon renewal (LAMBDA_H > 0, docs/critical_state.md) against
 the paper model's, at NDIR = 90, from drained sliding states at 1 % and 10 % axial strain (the
-second with renewed cohorts in every contractive direction), same small increment. Compiled
-loop (hmicro._testing.hm_bench: umat_core per call); each figure is the minimum over
-interleaved repetitions. Needs the test build. Not a test: prints figures only.
-Usage: python benchmarks/bench_renewal.py [--reps N]
+second with renewed cohorts in every contractive direction), same increment (1e-3 axial), in
+compiled loops (hmicro._testing), two measures:
+
+- "along a path" (the issue's figure): stretches of STRETCH calls with the same increment, the
+  state handed from call to call in place as an FE host does (STATEV is updated where it
+  lies); each stretch starts again from the sliding state, copied outside the timed calls
+  (hm_bench_path);
+- "same state": every call from the same state, STRESS and STATEV copied back before each call
+  inside the timed loop (hm_bench). The copy is the harness's, not the kernel's: no host
+  restores STATEV; with renewal it moves 3.6 times the paper model's STATEV (1627 against 457
+  entries).
+
+Each figure is the minimum over interleaved repetitions (paper, renewal, paper, ...); the
+spread of the per-repetition ratios is printed beside it. Needs the test build. Not a test:
+prints figures only.
+Usage: python benchmarks/bench_renewal.py [--reps N] [--calls N] [--stretch N]
 """
 import argparse
+import os
 import sys
 from pathlib import Path
 
 import hmicro
+from hmicro import _testing
 
 sys.path.insert(0, str(Path(__file__).parent))
 from bench_kernel import kernel_time, sliding_state  # noqa: E402
 
 
+def path_time(p, dstran, props, nsteps, nstretch):
+    """Seconds per call along stretches of nsteps calls, the state carried in place."""
+    sec, status = _testing.hm_bench_path(p.stress, p.statev, dstran, props, 3, 1, nsteps,
+                                         nstretch)
+    assert status == 0, status
+    return sec
+
+
+def summary(times):
+    best = {k: min(v) for k, v in times.items()}
+    ratios = sorted(a/b for a, b in zip(times["renewal"], times["paper"]))
+    return (f"paper {1e6*best['paper']:.2f} us/call, renewal {1e6*best['renewal']:.2f} us/call, "
+            f"ratio of the minima {best['renewal']/best['paper']:.2f} (per repetition "
+            f"{ratios[0]:.2f} to {ratios[-1]:.2f}, median {ratios[len(ratios)//2]:.2f})")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--reps", type=int, default=5)
-    ap.add_argument("--calls", type=int, default=2000)
+    ap.add_argument("--reps", type=int, default=5, help="interleaved repetitions")
+    ap.add_argument("--calls", type=int, default=2000, help="calls per repetition")
+    ap.add_argument("--stretch", type=int, default=10,
+                    help="calls per stretch along the path (10: 1 %% of axial strain)")
     args = ap.parse_args()
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"# NDIR 90, LAMBDA_H 10, ALPHA_BIRTH 51; {args.reps} interleaved repetitions of "
+          f"{args.calls} calls; path stretches of {args.stretch} calls; load average "
+          f"{load:.2f} at start")
+    nstretch = max(1, args.calls//args.stretch)
     for axial in (0.01, 0.10):
         mats = {"paper": hmicro.HModel.paper_table2(ndir=90),
                 "renewal": hmicro.HModel.paper_table2(ndir=90, lambda_h=10.0, alpha_birth=51.0)}
         states = {k: sliding_state(m, axial=axial, steps=int(axial*1000)) for k, m in mats.items()}
-        times = {k: [] for k in mats}
+        tpath = {k: [] for k in mats}
+        tsame = {k: [] for k in mats}
         for _ in range(args.reps):
             for k, m in mats.items():
                 p, d = states[k]
-                times[k].append(kernel_time(p, d, m.props, args.calls))
-        best = {k: min(v) for k, v in times.items()}
-        ratios = sorted(a/b for a, b in zip(times["renewal"], times["paper"]))
-        print(f"axial {100*axial:.0f} %: paper {1e6*best['paper']:.2f} us/call, renewal "
-              f"{1e6*best['renewal']:.2f} us/call, ratio of the minima "
-              f"{best['renewal']/best['paper']:.2f} (ratio per repetition: "
-              f"{ratios[0]:.2f} to {ratios[-1]:.2f}, median {ratios[len(ratios)//2]:.2f}; "
-              f"{args.reps} repetitions of {args.calls} calls)")
+                tpath[k].append(path_time(p, d, m.props, args.stretch, nstretch))
+                tsame[k].append(kernel_time(p, d, m.props, args.calls))
+        print(f"axial {100*axial:.0f} %, along a path: {summary(tpath)}")
+        print(f"axial {100*axial:.0f} %, same state (STATEV restored before every call): "
+              f"{summary(tsame)}")
+
 
 if __name__ == "__main__":
     main()

@@ -11,7 +11,11 @@ Table 2's parameters) is checked by saving on the old build and comparing on the
 Paths: drained compression and extension (NDIR 90 and 36, increments 1e-4 and 2e-3), the same
 through sub-increments (DE_SUB = 2e-5: the scalar hexagon solve), cyclic shear, strain-controlled
 extension, an anisotropic initial stress and NTENS = 6.
-With --md, the microdirectional model's paths instead (paths_md).
+With --md, the microdirectional model's paths instead (paths_md). With --renew, the same H-model
+paths with hexagon renewal on (LAMBDA_H = 10, ALPHA_BIRTH = 51, docs/critical_state.md), plus
+one with the void-ratio birth rule (ALPHA_BIRTH = 0); cmp then also prints, per path, the
+largest difference relative to the largest magnitude of its column (stress, STATEV entry,
+DDSDDE entry), for changes that are meant to move results by round-off only.
 """
 import sys
 
@@ -57,12 +61,17 @@ def drained(mat, de, n, p0=200e3, ntens=4):
     return np.array(out)
 
 
-def paths():
-    t2 = hmicro.HModel.paper_table2()
-    t36 = hmicro.HModel.paper_table2(ndir=36)
-    tsub = hmicro.HModel.paper_table2(ndir=36, de_sub=2e-5)
+def paths(renew=False):
+    kw = dict(lambda_h=10.0, alpha_birth=51.0) if renew else {}
+    t2 = hmicro.HModel.paper_table2(**kw)
+    t36 = hmicro.HModel.paper_table2(ndir=36, **kw)
+    tsub = hmicro.HModel.paper_table2(ndir=36, de_sub=2e-5, **kw)
     cyc = [[-1e-4, 2e-5, 0, 1.5e-4]]*40 + [[5e-5, -1e-5, 0, -1e-4]]*60 + [[1e-4, 1e-4, 0, 0]]*30
-    return {
+    extra = {}
+    if renew:
+        extra["drained_comp_void_rule"] = drained(
+            hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0), -1e-3, 100)
+    return extra | {
         "drained_comp": drained(t2, -1e-4, 400),
         "drained_ext": drained(t2, 1e-4, 300),
         "drained_comp_big": drained(t36, -2e-3, 30),
@@ -71,7 +80,7 @@ def paths():
         "shear_cyc": run_path(t36, cyc),
         "shear_cyc_sub": run_path(tsub, cyc),
         "ext_strain": run_path(t36, [[1e-4, 0, 0, 0]]*300),
-        "aniso": run_path(hmicro.HModel.paper_table2(ndir=36, alpha0=52),
+        "aniso": run_path(hmicro.HModel.paper_table2(ndir=36, alpha0=52, **kw),
                           [[-1e-4, 5e-5, 0, 2e-5]]*100, stress0=[-225e3, -180e3, -202.5e3, 10e3]),
         "ntens6": run_path(t36, [[-1e-4, 3e-5, 0, 1e-5, 0, 0]]*100, ntens=6),
     }
@@ -105,14 +114,45 @@ def paths_md():
     }
 
 
+def _groups(ncols):
+    """Column groups of an H-model row: stress, each STATEV header entry, each STATEV block
+    (all its hexagons, every cohort), DDSDDE."""
+    for ntens in (4, 6):
+        nstatv = ncols - ntens - ntens*ntens
+        for nblock in (6, 5):
+            per = 18 if nblock == 6 else 5
+            if nstatv > 7 and (nstatv - 7) % per == 0:
+                nh = (nstatv - 7)//nblock
+                g = {"stress": slice(0, ntens)}
+                for i in range(7):
+                    g[f"STATEV {i + 1}"] = slice(ntens + i, ntens + i + 1)
+                for b, stem in enumerate(("COSA", "SINA", "T1", "L1", "L2", "W")[:nblock]):
+                    g[stem] = slice(ntens + 7 + b*nh, ntens + 7 + (b + 1)*nh)
+                g["DDSDDE"] = slice(ntens + nstatv, ncols)
+                return g
+    return {"all": slice(0, ncols)}
+
+
+def relative_differences(a, v):
+    """Largest difference of each column group, relative to the group's largest magnitude
+    along the path (only the groups that differ)."""
+    out = {}
+    for name, sl in _groups(a.shape[1]).items():
+        d = np.max(np.abs(a[:, sl] - v[:, sl]))
+        if d > 0:
+            out[name] = d/max(np.max(np.abs(a[:, sl])), np.finfo(float).tiny)
+    return out
+
+
 def main(argv):
     md = "--md" in argv
-    argv = [a for a in argv if a != "--md"]
-    if len(argv) != 3 or argv[1] not in ("save", "cmp"):
-        print("usage: bitid_paths.py [--md] save|cmp FILE.npz", file=sys.stderr)
+    renew = "--renew" in argv
+    argv = [a for a in argv if a not in ("--md", "--renew")]
+    if len(argv) != 3 or argv[1] not in ("save", "cmp") or (md and renew):
+        print("usage: bitid_paths.py [--md | --renew] save|cmp FILE.npz", file=sys.stderr)
         return 2
     mode, fn = argv[1], argv[2]
-    r = paths_md() if md else paths()
+    r = paths_md() if md else paths(renew)
     if mode == "save":
         np.savez(fn, **r)
         print(f"saved {len(r)} paths to {fn}")
@@ -123,7 +163,10 @@ def main(argv):
         a = ref[k]
         same = a.shape == v.shape and np.array_equal(a.view(np.uint64), v.view(np.uint64))
         same_all &= same
-        extra = "" if same or a.shape != v.shape else f"  max |diff| {np.max(np.abs(a - v)):.3g}"
+        extra = ""
+        if not same and a.shape == v.shape:
+            rel = ", ".join(f"{g} {x:.2g}" for g, x in relative_differences(a, v).items())
+            extra = f"  max |diff| {np.max(np.abs(a - v)):.3g}; relative: {rel}"
         print(f"{k:18s} {v.shape} bit-identical: {same}{extra}")
     print("ALL BIT-IDENTICAL" if same_all else "DIFFERENCES")
     return 0 if same_all else 1

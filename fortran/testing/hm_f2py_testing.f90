@@ -33,9 +33,50 @@ subroutine hm_bench(stress0, statev0, dstran, props, ntens, nstatv, nprops, ndi,
   if (acc /= acc) status = -1
 end subroutine hm_bench
 
+!> Benchmark of the kernel along a path: nstretch stretches of nsteps UMAT calls with the same
+!> increment, the state (statev, stress) handed from call to call in place as an FE host does;
+!> each stretch starts again from (statev0, stress0), copied outside the timed calls. Returns
+!> seconds per call.
+subroutine hm_bench_path(stress0, statev0, dstran, props, ntens, nstatv, nprops, ndi, nshr, &
+                         nsteps, nstretch, seconds, status)
+  use hm_kinds, only: wp
+  use hm_status, only: HM_OK
+  use hm_umat, only: umat_core
+  use, intrinsic :: iso_fortran_env, only: int64
+  implicit none
+  integer, intent(in) :: ntens, nstatv, nprops, ndi, nshr, nsteps, nstretch
+  real(wp), intent(in) :: stress0(ntens), statev0(nstatv), dstran(ntens), props(nprops)
+  real(wp), intent(out) :: seconds
+  integer, intent(out) :: status
+  real(wp) :: stress(ntens), statev(nstatv), dd(ntens, ntens), info(4), acc
+  integer(int64) :: t0, t1, rate, total
+  integer :: i, j, nsub
+  acc = 0.0_wp
+  status = HM_OK
+  total = 0
+  call system_clock(count_rate=rate)
+  do j = 1, nstretch
+    stress = stress0
+    statev = statev0
+    call system_clock(t0)
+    do i = 1, nsteps
+      call umat_core(stress, statev, dd, dstran, props, ndi, nshr, nsub, status, info)
+      if (status /= HM_OK) exit
+      acc = acc + dd(1, 1)
+    end do
+    call system_clock(t1)
+    total = total + (t1 - t0)
+    if (status /= HM_OK) exit
+  end do
+  seconds = real(total, wp)/real(rate, wp)/real(max(nsteps*nstretch, 1), wp)
+  if (acc /= acc) status = -1
+end subroutine hm_bench_path
+
 !> Test hook: the batch and the scalar hexagon solves on the same inputs (one sub-increment,
 !> sensitivities with respect to l1, l2), so that a test can hold them to each other.
-subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb, rs, okb, oks)
+!> open1 = 1: the batch's start from alpha_a where contact 1 is open (the renewal update's).
+subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb, rs, okb, oks, &
+                          open1)
   use hm_kinds, only: wp
   use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, expm_small
   implicit none
@@ -44,6 +85,8 @@ subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb
   real(wp), intent(in) :: en(n), et(n), l1o(n), l2o(n), c0(n), s0(n), t0(n)
   real(wp), intent(out) :: rb(13, n), rs(13, n)   !! c, s, t, regime, s1, s2, v, ds1(2), ds2(2), dv(2)
   integer, intent(out) :: okb, oks
+  integer, intent(in) :: open1
+  !f2py integer optional, intent(in) :: open1 = 0
   type(hex_params) :: p
   type(hex_result) :: r
   real(wp) :: l1(n), l2(n), c(n), s(n), t(n), s1(n), s2(n), v(n), ds1(2, n), ds2(2, n), dv(2, n)
@@ -55,7 +98,7 @@ subroutine hm_hex_compare(n, kn, kt, mu, d0, h, en, et, l1o, l2o, c0, s0, t0, rb
   p%d0 = d0
   p%h = h
   call hex_solve_batch(p, n, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, s1, s2, v, &
-                       ds1, ds2, dv, ok)
+                       ds1, ds2, dv, ok, open1=open1 == 1)
   okb = merge(1, 0, ok)
   do i = 1, n
     rb(:, i) = [c(i), s(i), t(i), real(reg(i), wp), s1(i), s2(i), v(i), ds1(:, i), ds2(:, i), &

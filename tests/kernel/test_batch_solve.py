@@ -80,3 +80,38 @@ def test_wide_open_hexagons_stay_finite_in_the_batch():
     np.testing.assert_allclose(rb[0:2], rs[0:2], rtol=0, atol=1e-14)
     np.testing.assert_array_equal(rb[4:6], 0.0)
     np.testing.assert_allclose(rb[6], rs[6], rtol=1e-13)
+
+
+@pytest.mark.parametrize("size", [1e-5, 1e-4, 1e-3])
+def test_batch_start_from_alpha_a_agrees_with_the_scalar_solve(size):
+    """Closed hexagons whose contact 1 is open at the old angle (hexagons born just touching,
+    d1 = d2 = d0, then compressed along n and stretched along t, as the renewal update meets
+    them at every increment) take the batch's start from alpha_a (open1, the renewal update's
+    option) and end at the scalar solve's root: the same angle (1e-14), regime, volume (1e-13),
+    sensitivities (1e-6 of the largest); T1 within 1e-13 kn d0 and the Love moments within
+    1e-12 kn d0^2 (measured up to 3e-15 and 1.2e-13): the forces of these hexagons are only
+    1e-6 to 1e-4 of kn d0, so a bound relative to them would ask for more than the angle
+    tolerance gives (an angle error of 1e-14 rad moves a force by about 1e-14 kn d0)."""
+    mat = hmicro.HModel.paper_table2(ndir=36)
+    d0 = 2*mat.rg
+    rng = np.random.default_rng(int(-np.log10(size)))
+    alpha = np.radians(rng.uniform(40.0, 60.0, 60))
+    c0, s0 = np.cos(alpha), np.sin(alpha)
+    l1 = d0*(1 + 2*c0)
+    l2 = 2*d0*s0
+    t0 = np.where(np.arange(60) % 3 == 0, 0.0, mat.kn*d0*1e-4*rng.uniform(-1, 1, 60))
+    en = size*rng.uniform(0.2, 1.0, 60)
+    et = -size*rng.uniform(0.2, 1.0, 60)
+    rb, rs, okb, oks = _testing.hm_hex_compare(mat.kn, mat.kt, np.tan(np.radians(mat.phi_g)),
+                                              d0, d0, en, et, l1, l2, c0, s0, t0, open1=1)
+    assert okb == 1 and oks == 1
+    closed = rs[3] != 2
+    assert closed.sum() >= 20, closed.sum()        # most close again: the case at stake
+    np.testing.assert_array_equal(rb[3], rs[3])
+    np.testing.assert_allclose(rb[0:2], rs[0:2], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(rb[4:6], rs[4:6], rtol=0, atol=1e-12*mat.kn*d0*d0)
+    np.testing.assert_allclose(rb[2], rs[2], rtol=0, atol=1e-13*mat.kn*d0)
+    np.testing.assert_allclose(rb[6], rs[6], rtol=1e-13)
+    for rows in ((7, 9), (9, 11), (11, 13)):
+        a, b = rb[rows[0]:rows[1]], rs[rows[0]:rows[1]]
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-6*np.max(np.abs(b)))

@@ -119,7 +119,8 @@ module hmod_hexagon
     real(wp) :: ds1(4), ds2(4), dv(4)  !! their d / d z
   end type hex_result
 
-  public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small
+  public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small, &
+            expm_batch
 
 contains
 
@@ -132,6 +133,26 @@ contains
       expm_small = exp(x)
     end if
   end function expm_small
+
+  !> y = expm_small(x) for n arguments at once, bit for bit: the series for all (a loop that
+  !> vectorises), the intrinsic where |x| >= 1e-2 behind one count.
+  pure subroutine expm_batch(n, x, y)
+    integer, intent(in) :: n        !! arguments
+    real(wp), intent(in) :: x(n)    !! arguments (-)
+    real(wp), intent(out) :: y(n)   !! exp(x) (-)
+    integer :: i, nr
+    nr = 0
+    do i = 1, n
+      y(i) = exp_series(x(i))
+      nr = nr + merge(1, 0, abs(x(i)) >= 1.0e-2_wp)
+    end do
+    if (nr == 0) return
+    ! (not vectorised: a vector exp need not round as the scalar one)
+!GCC$ novector
+    do i = 1, n
+      if (abs(x(i)) >= 1.0e-2_wp) y(i) = exp(x(i))
+    end do
+  end subroutine expm_batch
 
   !> The Taylor series of expm_small (truncation below 3e-21 for |x| < 1e-2), without the branch.
   pure elemental real(wp) function exp_series(x)
@@ -387,8 +408,13 @@ contains
   !> this fast path (an open contact met on the way, a stick/slip kink crossed, a large step,
   !> an opening angle where the side-force limit may bind) are solved by hex_solve. The
   !> results are those of hex_solve to its convergence tolerance.
+  !> With open1 (the renewal update, hmod_physics): a closed hexagon whose contact 1 is open at
+  !> alpha_old (d1 >= 2 rg there: the root lies above alpha_a, where contact 1 just touches; the
+  !> hexagons born at the previous increment, both contacts just touching, are such) starts its
+  !> Newton passes from alpha_a (batch_open1) instead of going to hex_solve. [choice: opt-in,
+  !> so that the paper model's hexagons keep hex_solve's iterates and its results bit for bit]
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
-                                  s1, s2, v, ds1, ds2, dv, ok)
+                                  s1, s2, v, ds1, ds2, dv, ok, open1)
     type(hex_params), intent(in) :: p     !! contact constants
     integer, intent(in) :: nk             !! hexagons in the batch
     real(wp), intent(in) :: en(nk), et(nk)   !! n.deps.n and t.deps.t of the step (-)
@@ -401,6 +427,7 @@ contains
     real(wp), intent(out) :: s1(nk), s2(nk), v(nk)   !! Love moments and volume
     real(wp), intent(out) :: ds1(2, nk), ds2(2, nk), dv(2, nk)  !! their d / d(l1, l2)
     logical, intent(out) :: ok            !! false if some hexagon could not be solved
+    logical, intent(in), optional :: open1   !! start from alpha_a where contact 1 is open
     real(wp) :: sidem
     real(wp) :: bad(nk), mech(nk), dl(nk), prev(nk), retry(nk)
     ! packed hexagons that take another Newton iteration
@@ -453,8 +480,13 @@ contains
         end do
         call batch_first(p, sidem, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
                          dl(a:b), bad(a:b), ngood)
+        prev(a:b) = dl(a:b)
+        if (present(open1)) then
+          if (open1 .and. ngood < b - a + 1) &
+            call batch_open1(p, sidem, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
+                             dl(a:b), prev(a:b), bad(a:b), ngood)
+        end if
         if (ngood > 0) then
-          prev(a:b) = dl(a:b)
           call batch_newton(p, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
                             dl(a:b), prev(a:b), c(a:b), s(a:b), t(a:b), reg(a:b), s1(a:b), &
                             s2(a:b), v(a:b), ds1(:, a:b), ds2(:, a:b), dv(:, a:b), bad(a:b), &
@@ -609,6 +641,66 @@ contains
       ngood = ngood + merge(1, 0, q < 0.0_wp)
     end do
   end subroutine batch_first
+
+  !> The closed hexagons of a run that batch_first left off the fast path because contact 1
+  !> is open at alpha_old (d1 >= 2 rg, alpha_old < alpha_a < 90 deg): Eq. 14 at alpha_a
+  !> (sin = l2/(2 rg): N1 = 0, so contact 1 slides, T1 = 0, f = N2 > 0) and one Newton step
+  !> with the derivative of the sliding side, dl = alpha_a - alpha_old + step; batch_newton
+  !> goes on from there (f decreases strictly over the closed interval, so its root is hex_solve's).
+  !> Only where alpha_a - alpha_old is below 0.05 rad (the range of batch_newton's rotation),
+  !> the step leaves alpha_a upwards and the side-force margin holds at alpha_old (as in
+  !> batch_first); the others keep bad >= 0 (hex_solve). ngood counts the hexagons on the path.
+  pure subroutine batch_open1(p, sidem, n, l1, l2, c0, s0, t0, dl, prev, bad, ngood)
+    type(hex_params), intent(in) :: p     !! contact constants
+    real(wp), intent(in) :: sidem         !! margin of the side-force limit (hex_solve_batch)
+    integer, intent(in) :: n              !! hexagons
+    real(wp), intent(in) :: l1(n), l2(n)  !! lengths at the end of the step (length)
+    real(wp), intent(in) :: c0(n), s0(n)  !! cos, sin of alpha_old (-)
+    real(wp), intent(in) :: t0(n)         !! T1 at the start of the step (force)
+    real(wp), intent(inout) :: dl(n)      !! Newton iterate (rad)
+    real(wp), intent(inout) :: prev(n)    !! the last Newton step (rad)
+    real(wp), intent(inout) :: bad(n)     !! >= 0: not on the fast path
+    integer, intent(inout) :: ngood       !! hexagons on the fast path
+    real(wp) :: d0, kn, kt, mu, sa, ca, sd, cd, x, x2, da, d2, n2, dd1, dd2, dn1, dn2, xi, fp, stp
+    integer :: j
+    d0 = p%d0
+    kn = p%kn
+    kt = p%kt
+    mu = p%mu
+    do j = 1, n
+      if (bad(j) < 0.0_wp) cycle
+      if (.not. (c0(j) > 0.0_wp .and. s0(j) > 0.0_wp .and. 0.5_wp*l2(j) >= d0*s0(j))) cycle
+      if (.not. sidem - (s0(j) - mu*abs(c0(j))) < 0.0_wp) cycle
+      ! alpha_a (below 90 deg: sa < 1 for a closed hexagon, l2 < 2 d0) and alpha_a - alpha_old
+      sa = 0.5_wp*l2(j)/d0
+      if (.not. sa < 1.0_wp) cycle
+      ca = sqrt(1.0_wp - sa*sa)
+      sd = sa*c0(j) - ca*s0(j)
+      cd = ca*c0(j) + sa*s0(j)
+      if (.not. (cd > 0.0_wp .and. sd >= 0.0_wp .and. sd < 5.0e-2_wp*cd)) cycle
+      ! atan(sd/cd), series (|x| < 0.05: truncation below 1e-22)
+      x = sd/cd
+      x2 = x*x
+      da = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
+           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp)))))))
+      ! Eq. 14 at alpha_a: d1 = d0, N1 = 0, T1 = 0 (sliding, the limit is 0)
+      d2 = l1(j) - 2.0_wp*d0*ca
+      n2 = kn*(d0 - d2)
+      dd1 = -d0*ca/sa
+      dd2 = 2.0_wp*d0/sa
+      dn1 = -kn*dd1
+      dn2 = -kn*dd2
+      xi = sign(1.0_wp, t0(j) + kt*d0*da)
+      fp = dn2 - dn1*ca - xi*mu*dn1*sa
+      if (.not. (n2 > 0.0_wp .and. fp < 0.0_wp)) cycle
+      stp = -n2/fp
+      if (.not. da + stp < 5.0e-2_wp) cycle
+      dl(j) = da + stp
+      prev(j) = stp
+      bad(j) = -1.0_wp
+      ngood = ngood + 1
+    end do
+  end subroutine batch_open1
 
   !> One Newton pass of hex_solve_batch on n closed hexagons (branch-free): evaluate at
   !> delta = dl, take the last step without a new evaluation (TOL_QUAD, exact geometry at the

@@ -13,7 +13,7 @@ module hmod_physics
   use hm_substep, only: substep_count
   use hm_tensor, only: strain_emax_2d
   use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
-                        REGIME_OPEN, REGIME_STICK, hex_regime
+                        expm_batch, REGIME_OPEN, REGIME_STICK, hex_regime
   implicit none
   private
 
@@ -482,13 +482,13 @@ contains
     opn = .true.
     ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
     ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
+    ! (one vectorised call: expm_batch(0) = 1 exactly, as expm_small)
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
-      ek(k) = 1.0_wp
-      gk(k) = 0.0_wp
-      if (enk(k) /= 0.0_wp) ek(k) = expm_small(par%lambda_h*enk(k))
-      if (enk(k) < 0.0_wp) gk(k) = par%lambda_h
+      gk(k) = merge(par%lambda_h, 0.0_wp, enk(k) < 0.0_wp)
+      wb(k) = par%lambda_h*enk(k)
     end do
+    call expm_batch(n, wb, ek)
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
     if (par%alpha_birth == 0.0_wp) eb = closed_void_ratio(par, statev, w)
@@ -520,7 +520,7 @@ contains
             gf(i) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp); gg(i) = gk(k)
           end do
           call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
-                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
+                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
           if (.not. ok) then
             status = HM_ERR_NO_CONVERGENCE
             info(1) = real(idx(k0), wp)
@@ -577,7 +577,7 @@ contains
                                statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
                                statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
                                l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok)
+                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
           if (.not. ok) then
             status = HM_ERR_NO_CONVERGENCE
             info(1) = real(k0, wp)
@@ -613,6 +613,12 @@ contains
               fs = fs + bw(i)
             end if
           end do
+          ! (the loop below only where the batch has an empty hexagon: a vectorised count)
+          j = 0
+          do i = 1, nk
+            j = j + merge(1, 0, statev(iw + (coh - 1)*n + k0 + i - 1) == 0.0_wp)
+          end do
+          if (j > 0) then
           do i = 1, nk
             h = (coh - 1)*n + k0 + i - 1
             if (statev(iw + h) /= 0.0_wp) cycle
@@ -626,6 +632,7 @@ contains
             a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
             ave(i) = 0.0_wp; avt(i) = 0.0_wp
           end do
+          end if
           call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
                           pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
                           a2e, a2t, ave, avt)

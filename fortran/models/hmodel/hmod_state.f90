@@ -137,6 +137,7 @@ contains
     integer :: k, ic, is, it, i1, i2, ndir, nc, iw, c0
     integer(int64) :: nbad
     real(wp) :: c, s, ws, a, b, dmin2, x
+    real(wp) :: wsk(ndir0)
     bad = 0
     nc = 1
     if (present(ncoh)) nc = ncoh
@@ -144,6 +145,21 @@ contains
     ndir = ndir0*max(nc, 1)
     if (nc > 1) then
       iw = hmod_block_start(HB_W, ndir) - 1
+      ! vectorised passes first (every weight finite and >= 0, counted; the weights of each
+      ! direction summed cohort by cohort), the loop that finds the entry only on the way out
+      nbad = 0
+      do k = 1, ndir
+        nbad = nbad + merge(0_int64, 1_int64, statev(iw + k) >= 0.0_wp .and. &
+                                               statev(iw + k) <= huge(1.0_wp))
+      end do
+      wsk(1:ndir0) = statev(iw + 1:iw + ndir0)
+      do c0 = 1, nc - 1
+        wsk(1:ndir0) = wsk(1:ndir0) + statev(iw + c0*ndir0 + 1:iw + (c0 + 1)*ndir0)
+      end do
+      do k = 1, ndir0
+        nbad = nbad + merge(0_int64, 1_int64, wsk(k) > 0.0_wp)
+      end do
+      if (nbad > 0) then
       do k = 1, ndir0
         ws = 0.0_wp
         do c0 = 0, nc - 1
@@ -159,6 +175,7 @@ contains
           return
         end if
       end do
+      end if
     end if
     ic = hmod_block_start(HB_COSA, ndir) - 1
     is = hmod_block_start(HB_SINA, ndir) - 1
