@@ -434,20 +434,23 @@ contains
     real(wp) :: cn(par%ndir*par%ncoh), sn(par%ndir*par%ncoh), tn(par%ndir*par%ncoh)
     real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
     logical :: opn(par%ndir*par%ncoh)
-    real(wp) :: enk(par%ndir), wb(par%ndir), ek(par%ndir), gk(par%ndir)
-    real(wp) :: rm, tr, en, et, e1, e2, c, s, t, l1, l2, fix, wold, f, g, wsum, fs, fo
-    real(wp) :: bw(CHUNK), bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ben(CHUNK), bet(CHUNK)
+    ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), the survival
+    ! factor of the cohorts and d log(survival)/d en, the births' weight
+    real(wp) :: enk(par%ndir), etk(par%ndir), ek(par%ndir), fk(par%ndir), gk(par%ndir)
+    real(wp) :: wb(par%ndir)
+    ! per direction: the Love terms of all its cohorts, weighted by W' (v s1, v s2, v and
+    ! their d/d(en, et))
+    real(wp) :: q1(par%ndir), q2(par%ndir), qv(par%ndir), q1e(par%ndir), q1t(par%ndir)
+    real(wp) :: q2e(par%ndir), q2t(par%ndir), qve(par%ndir), qvt(par%ndir)
+    real(wp) :: rm, tr, c, s, t, l1, l2, fix, g, x, wsum, wbsum, fs, fo
+    real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), bw(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    integer :: breg(CHUNK), idx(par%ndir), na
-    real(wp) :: gl1(CHUNK), gl2(CHUNK), gc(CHUNK), gs(CHUNK), gt(CHUNK), gl1n(CHUNK), gl2n(CHUNK)
-    real(wp) :: gtn(CHUNK), gp1(CHUNK), gp2(CHUNK), gp3(CHUNK)
-    real(wp) :: gw(CHUNK), gwt(CHUNK), gf(CHUNK), gg(CHUNK)
-    real(wp) :: a1e(CHUNK), a1t(CHUNK), a2e(CHUNK), a2t(CHUNK), ave(CHUNK), avt(CHUNK)
-    real(wp) :: zin(4, 2), a1(2), a2(2), av(2)
+    integer :: breg(CHUNK), fl(par%ndir + 1), nfill
+    real(wp) :: zin(4, 2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
-    integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h
+    integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
     logical :: ok
 
     info = 0.0_wp
@@ -485,258 +488,173 @@ contains
     ! (one vectorised call: expm_batch(0) = 1 exactly, as expm_small)
     do k = 1, n
       enk(k) = pn(k, 1)*deps(1) + pn(k, 2)*deps(2) + pn(k, 3)*deps(3)
+      etk(k) = tr - enk(k)
       gk(k) = merge(par%lambda_h, 0.0_wp, enk(k) < 0.0_wp)
       wb(k) = par%lambda_h*enk(k)
     end do
     call expm_batch(n, wb, ek)
+    do k = 1, n
+      fk(k) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+    end do
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
     if (par%alpha_birth == 0.0_wp) eb = closed_void_ratio(par, statev, w)
     call birth_angle(par, eb, cb, sb)
 
+    ! Each cohort's hexagons with weight, solved in place (no packing) on the runs of consecutive
+    ! directions they fill (the renewed cohorts fill the arcs of contractive directions); their
+    ! Love terms, with the new cohort weight W' folded in, summed per direction (q*), so that
+    ! one Love pass over the directions takes every cohort and the births [choice: the Love
+    ! sums are linear in the hexagon terms; this changes their rounding only]. Empty hexagons
+    ! (W = 0) are not solved: they keep their state (copied above) and add nothing.
+    q1 = 0.0_wp; q2 = 0.0_wp; qv = 0.0_wp; q1e = 0.0_wp; q1t = 0.0_wp
+    q2e = 0.0_wp; q2t = 0.0_wp; qve = 0.0_wp; qvt = 0.0_wp
     do coh = 1, nc
-      if (m == 1 .and. coh > 1) then
-        ! renewed cohorts, one sub-increment: only the hexagons with weight are solved,
-        ! gathered into batches (most directions have empty renewed cohorts)
-        na = 0
-        do k = 1, n
-          h = (coh - 1)*n + k
-          if (statev(iw + h) > 0.0_wp) then
-            na = na + 1
-            idx(na) = k
-          end if
-        end do
-        do k0 = 1, na, CHUNK
-          nk = min(CHUNK, na - k0 + 1)
-          do i = 1, nk
-            k = idx(k0 + i - 1)
-            h = (coh - 1)*n + k
-            ben(i) = enk(k)
-            bet(i) = tr - ben(i)
-            gl1(i) = statev(il1 + h); gl2(i) = statev(il2 + h)
-            gc(i) = statev(ic + h); gs(i) = statev(is + h); gt(i) = statev(it + h)
-            gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
-            gw(i) = w(k); gwt(i) = statev(iw + h)
-            gf(i) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp); gg(i) = gk(k)
-          end do
-          call hex_solve_batch(hp, nk, ben, bet, gl1, gl2, gc, gs, gt, gl1n, gl2n, bc, bsn, gtn, &
-                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
-          if (.not. ok) then
-            status = HM_ERR_NO_CONVERGENCE
-            info(1) = real(idx(k0), wp)
-            info(2) = 180.0_wp*real(idx(k0) - 1, wp)/real(n, wp)
-            return
-          end if
-          ! packed arithmetic first (no indirection: it vectorises), then the scatter into
-          ! the new state and the weight sums in hexagon order
-          do i = 1, nk
-            fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
-            bc(i) = bc(i)*fix
-            bsn(i) = bsn(i)*fix
-            gwt(i) = gwt(i)*gf(i)
-            bw(i) = gw(i)*gwt(i)
-            a1e(i) = -bds1(1, i)*gl1n(i) + gg(i)*bs1(i)
-            a1t(i) = -bds1(2, i)*gl2n(i)
-            a2e(i) = -bds2(1, i)*gl1n(i) + gg(i)*bs2(i)
-            a2t(i) = -bds2(2, i)*gl2n(i)
-            ave(i) = -bdv(1, i)*gl1n(i) + gg(i)*bv(i)
-            avt(i) = -bdv(2, i)*gl2n(i)
-          end do
-          do i = 1, nk
-            h = (coh - 1)*n + idx(k0 + i - 1)
-            cn(h) = bc(i)
-            sn(h) = bsn(i)
-            tn(h) = gtn(i)
-            l1n(h) = gl1n(i)
-            l2n(h) = gl2n(i)
-            wn(h) = gwt(i)
-            opn(h) = breg(i) == REGIME_OPEN
-            wsum = wsum + bw(i)
-            if (breg(i) == REGIME_OPEN) then
-              fo = fo + bw(i)
-            else if (breg(i) /= REGIME_STICK) then
-              fs = fs + bw(i)
-            end if
-          end do
-          call love_chunk(zs, zt, nk, bw(1:nk), gp1(1:nk), gp2(1:nk), gp3(1:nk), bs1, bs2, bv, &
-                          a1e, a1t, a2e, a2t, ave, avt)
-        end do
-        cycle
-      end if
-      do k0 = 1, n, CHUNK
-        nk = min(CHUNK, n - k0 + 1)
-        if (m == 1 .and. any(statev(iw + (coh - 1)*n + k0:iw + (coh - 1)*n + k0 + nk - 1) > 0.0_wp)) then
-          ! one sub-increment: the batch solve, as the paper model (empty cohorts are solved
-          ! too, their result is not used)
-          h = (coh - 1)*n + k0
-          do i = 1, nk
-            ben(i) = enk(k0 + i - 1)
-            bet(i) = tr - ben(i)
-          end do
-          call hex_solve_batch(hp, nk, ben, bet, statev(il1 + h:il1 + h + nk - 1), &
-                               statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
-                               statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
-                               l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
-          if (.not. ok) then
-            status = HM_ERR_NO_CONVERGENCE
-            info(1) = real(k0, wp)
-            info(2) = 180.0_wp*real(k0 - 1, wp)/real(n, wp)
-            return
-          end if
-          ! all hexagons of the batch alike (it vectorises), then the weight sums in hexagon
-          ! order, then the empty ones (weight 0) put back: they keep their state, add nothing
-          do i = 1, nk
-            k = k0 + i - 1
-            h = (coh - 1)*n + k
-            f = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
-            g = gk(k)
-            fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
-            cn(h) = bc(i)*fix
-            sn(h) = bsn(i)*fix
-            wn(h) = statev(iw + h)*f
-            bw(i) = w(k)*wn(h)
-            a1e(i) = -bds1(1, i)*l1n(h) + g*bs1(i)
-            a1t(i) = -bds1(2, i)*l2n(h)
-            a2e(i) = -bds2(1, i)*l1n(h) + g*bs2(i)
-            a2t(i) = -bds2(2, i)*l2n(h)
-            ave(i) = -bdv(1, i)*l1n(h) + g*bv(i)
-            avt(i) = -bdv(2, i)*l2n(h)
-          end do
-          do i = 1, nk
-            h = (coh - 1)*n + k0 + i - 1
-            opn(h) = breg(i) == REGIME_OPEN
-            wsum = wsum + bw(i)
-            if (breg(i) == REGIME_OPEN) then
-              fo = fo + bw(i)
-            else if (breg(i) /= REGIME_STICK) then
-              fs = fs + bw(i)
-            end if
-          end do
-          ! (the loop below only where the batch has an empty hexagon: a vectorised count)
-          j = 0
-          do i = 1, nk
-            j = j + merge(1, 0, statev(iw + (coh - 1)*n + k0 + i - 1) == 0.0_wp)
-          end do
-          if (j > 0) then
-          do i = 1, nk
-            h = (coh - 1)*n + k0 + i - 1
-            if (statev(iw + h) /= 0.0_wp) cycle
-            ! the batch solve wrote the state of the empty hexagon: restore it
-            cn(h) = statev(ic + h); sn(h) = statev(is + h); tn(h) = statev(it + h)
-            l1n(h) = statev(il1 + h); l2n(h) = statev(il2 + h)
-            wn(h) = statev(iw + h)
-            opn(h) = .true.
-            bw(i) = 0.0_wp
-            bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-            a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-            ave(i) = 0.0_wp; avt(i) = 0.0_wp
-          end do
-          end if
-          call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
-                          pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
-                          a2e, a2t, ave, avt)
+      ho = (coh - 1)*n
+      ! the runs: flags first (vectorised), then one pass over them
+      nfill = 0
+      do k = 1, n
+        fl(k) = merge(1, 0, statev(iw + ho + k) > 0.0_wp)
+        nfill = nfill + fl(k)
+      end do
+      if (nfill == 0) cycle
+      fl(n + 1) = 0
+      kr = 1
+      do while (kr <= n)
+        if (fl(kr) == 0) then
+          kr = kr + 1
           cycle
         end if
-        do k = k0, k0 + nk - 1
-          h = (coh - 1)*n + k
-          i = k - k0 + 1
-          en = enk(k)
-          et = tr - en
-          wold = statev(iw + h)
-          ! survival factor of the cohort and d log(factor)/d en
-          f = merge(ek(k), 1.0_wp, en < 0.0_wp)
-          g = gk(k)
-          e1 = expm_small(-en*rm)
-          e2 = expm_small(-et*rm)
-          c = statev(ic + h)
-          s = statev(is + h)
-          t = statev(it + h)
-          l1 = statev(il1 + h)
-          l2 = statev(il2 + h)
-          if (wold == 0.0_wp) then
-            ! an empty cohort: its (sound) state is kept (copied above), it adds nothing
-            bw(i) = 0.0_wp
-            bs1(i) = 0.0_wp; bs2(i) = 0.0_wp; bv(i) = 0.0_wp
-            a1e(i) = 0.0_wp; a1t(i) = 0.0_wp; a2e(i) = 0.0_wp; a2t(i) = 0.0_wp
-            ave(i) = 0.0_wp; avt(i) = 0.0_wp
-            cycle
-          end if
-          call hex_chain(hp, m, rm, e1, e2, l1, l2, c, s, t, r, zin, ok)
-          if (.not. ok) then
-            status = HM_ERR_NO_CONVERGENCE
-            info(1) = real(k, wp)
-            info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
-            return
-          end if
-          i = k - k0 + 1
-          do j = 1, 2
-            a1(j) = dot_product(r%ds1, zin(:, j))
-            a2(j) = dot_product(r%ds2, zin(:, j))
-            av(j) = dot_product(r%dv, zin(:, j))
+        kb = kr
+        if (nfill == n) then
+          kb = n
+        else
+          do while (fl(kb + 1) /= 0)
+            kb = kb + 1
           end do
-          fix = 1.5_wp - 0.5_wp*(r%c*r%c + r%s*r%s)
-          cn(h) = r%c*fix
-          sn(h) = r%s*fix
-          tn(h) = r%t
-          l1n(h) = l1
-          l2n(h) = l2
-          wn(h) = wold*f
-          opn(h) = r%regime == REGIME_OPEN
-          bw(i) = w(k)*wn(h)
-          wsum = wsum + bw(i)
-          if (r%regime == REGIME_OPEN) then
-            fo = fo + bw(i)
-          else if (r%regime /= REGIME_STICK) then
-            fs = fs + bw(i)
+        end if
+        do k0 = kr, kb, CHUNK
+          nk = min(CHUNK, kb - k0 + 1)
+          h = ho + k0
+          if (m == 1) then
+            call hex_solve_batch(hp, nk, enk(k0:k0 + nk - 1), etk(k0:k0 + nk - 1), &
+                                 statev(il1 + h:il1 + h + nk - 1), &
+                                 statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
+                                 statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
+                                 l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+            if (.not. ok) then
+              do i = 1, nk
+                if (breg(i) == -99) exit
+              end do
+              status = HM_ERR_NO_CONVERGENCE
+              info(1) = real(k0 + i - 1, wp)
+              info(2) = 180.0_wp*real(k0 + i - 2, wp)/real(n, wp)
+              return
+            end if
+            ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
+            do i = 1, nk
+              ml1(i) = -l1n(h + i - 1)
+              ml2(i) = -l2n(h + i - 1)
+            end do
+          else
+            ! sub-increments: the scalar path, sensitivities carried (hex_chain)
+            do i = 1, nk
+              k = k0 + i - 1
+              hk = h + i - 1
+              c = statev(ic + hk)
+              s = statev(is + hk)
+              t = statev(it + hk)
+              l1 = statev(il1 + hk)
+              l2 = statev(il2 + hk)
+              call hex_chain(hp, m, rm, expm_small(-enk(k)*rm), expm_small(-etk(k)*rm), &
+                             l1, l2, c, s, t, r, zin, ok)
+              if (.not. ok) then
+                status = HM_ERR_NO_CONVERGENCE
+                info(1) = real(k, wp)
+                info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+                return
+              end if
+              do j = 1, 2
+                bds1(j, i) = dot_product(r%ds1, zin(:, j))
+                bds2(j, i) = dot_product(r%ds2, zin(:, j))
+                bdv(j, i) = dot_product(r%dv, zin(:, j))
+              end do
+              bc(i) = r%c
+              bsn(i) = r%s
+              tn(hk) = r%t
+              l1n(hk) = l1
+              l2n(hk) = l2
+              breg(i) = r%regime
+              bs1(i) = r%s1
+              bs2(i) = r%s2
+              bv(i) = r%v
+              ml1(i) = 1.0_wp
+              ml2(i) = 1.0_wp
+            end do
           end if
-          bs1(i) = r%s1
-          bs2(i) = r%s2
-          bv(i) = r%v
-          ! d(W v s)/d en = W (d(v s)/d en + g v s): the weight's sensitivity
-          a1e(i) = a1(1) + g*r%s1
-          a1t(i) = a1(2)
-          a2e(i) = a2(1) + g*r%s2
-          a2t(i) = a2(2)
-          ave(i) = av(1) + g*r%v
-          avt(i) = av(2)
+          ! the new state and the direction's Love terms, all hexagons of the run alike (no
+          ! running sum: it vectorises); d(W' v s)/d en = W' (d(v s)/d en + g v s): the
+          ! weight's sensitivity
+          do i = 1, nk
+            k = k0 + i - 1
+            hk = h + i - 1
+            fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
+            cn(hk) = bc(i)*fix
+            sn(hk) = bsn(i)*fix
+            x = statev(iw + hk)*fk(k)
+            wn(hk) = x
+            g = gk(k)
+            q1(k) = q1(k) + x*bs1(i)
+            q2(k) = q2(k) + x*bs2(i)
+            qv(k) = qv(k) + x*bv(i)
+            q1e(k) = q1e(k) + x*(bds1(1, i)*ml1(i) + g*bs1(i))
+            q1t(k) = q1t(k) + x*(bds1(2, i)*ml2(i))
+            q2e(k) = q2e(k) + x*(bds2(1, i)*ml1(i) + g*bs2(i))
+            q2t(k) = q2t(k) + x*(bds2(2, i)*ml2(i))
+            qve(k) = qve(k) + x*(bdv(1, i)*ml1(i) + g*bv(i))
+            qvt(k) = qvt(k) + x*(bdv(2, i)*ml2(i))
+            opn(hk) = breg(i) == REGIME_OPEN
+            bw(i) = w(k)*x
+          end do
+          ! the weight sums, in hexagon order
+          do i = 1, nk
+            wsum = wsum + bw(i)
+            if (breg(i) == REGIME_OPEN) then
+              fo = fo + bw(i)
+            else if (breg(i) /= REGIME_STICK) then
+              fs = fs + bw(i)
+            end if
+          end do
         end do
-        call love_chunk(zs, zt, nk, bw(1:nk), pn(k0:k0 + nk - 1, 1), &
-                        pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), bs1, bs2, bv, a1e, a1t, &
-                        a2e, a2t, ave, avt)
+        kr = kb + 1
       end do
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
-    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb. Only the
-    ! contractive directions are gathered (love_chunk of the others would add zeros)
+    ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb
     call birth_hexagon(par, cb, sb, l1b, l2b)
     vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
-    bs1 = 0.0_wp; bs2 = 0.0_wp
-    a1e = 0.0_wp; a1t = 0.0_wp; a2e = 0.0_wp; a2t = 0.0_wp; avt = 0.0_wp
-    i = 0
+    wbsum = 0.0_wp
     do k = 1, n
-      wb(k) = 0.0_wp
-      if (enk(k) > 0.0_wp) then
-        om = 0.0_wp
-        do coh = 1, nc
-          om = om + statev(iw + (coh - 1)*n + k)
-        end do
-        wb(k) = om*(ek(k) - 1.0_wp)
-        i = i + 1
-        bw(i) = w(k)
-        bv(i) = wb(k)*vb
-        ave(i) = om*par%lambda_h*ek(k)*vb
-        gp1(i) = pn(k, 1); gp2(i) = pn(k, 2); gp3(i) = pn(k, 3)
-        wsum = wsum + w(k)*wb(k)
-      end if
-      if (i == CHUNK .or. (k == n .and. i > 0)) then
-        call love_chunk(zs, zt, i, bw(1:i), gp1(1:i), gp2(1:i), gp3(1:i), bs1, bs2, bv, &
-                        a1e, a1t, a2e, a2t, ave, avt)
-        i = 0
-      end if
+      om = statev(iw + k)
+      do coh = 2, nc
+        om = om + statev(iw + (coh - 1)*n + k)
+      end do
+      wb(k) = merge(om*(ek(k) - 1.0_wp), 0.0_wp, enk(k) > 0.0_wp)
+      qv(k) = qv(k) + wb(k)*vb
+      qve(k) = qve(k) + merge(om*par%lambda_h*ek(k)*vb, 0.0_wp, enk(k) > 0.0_wp)
+      wbsum = wbsum + w(k)*wb(k)
     end do
-
+    wsum = wsum + wbsum
+    do k0 = 1, n, CHUNK
+      nk = min(CHUNK, n - k0 + 1)
+      call love_chunk(zs, zt, nk, w(k0:k0 + nk - 1), pn(k0:k0 + nk - 1, 1), &
+                      pn(k0:k0 + nk - 1, 2), pn(k0:k0 + nk - 1, 3), q1(k0:k0 + nk - 1), &
+                      q2(k0:k0 + nk - 1), qv(k0:k0 + nk - 1), q1e(k0:k0 + nk - 1), &
+                      q1t(k0:k0 + nk - 1), q2e(k0:k0 + nk - 1), q2t(k0:k0 + nk - 1), &
+                      qve(k0:k0 + nk - 1), qvt(k0:k0 + nk - 1))
+    end do
     acc%sdev = zs(1:3)
     acc%s2sum = zs(4)
     acc%vsum = zs(5)
