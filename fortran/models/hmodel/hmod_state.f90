@@ -149,8 +149,9 @@ contains
       ! direction summed cohort by cohort), the loop that finds the entry only on the way out
       nbad = 0
       do k = 1, ndir
-        nbad = nbad + merge(0_int64, 1_int64, statev(iw + k) >= 0.0_wp .and. &
-                                               statev(iw + k) <= huge(1.0_wp))
+        x = merge(1.0_wp, 0.0_wp, statev(iw + k) >= 0.0_wp)
+        x = merge(x, 0.0_wp, statev(iw + k) <= huge(1.0_wp))
+        nbad = nbad + merge(0_int64, 1_int64, x > 0.0_wp)
       end do
       wsk(1:ndir0) = statev(iw + 1:iw + ndir0)
       do c0 = 1, nc - 1
