@@ -416,7 +416,7 @@ contains
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
   !> the derivatives of the weights with respect to deps_nn. The birth then enters the stored
-  !> state by merge_births (after the stress: the stress and tangent returned are those of the
+  !> state by merge_birth (after the stress: the stress and tangent returned are those of the
   !> unmerged population [choice: the merge moves the Love sum by O(increment), see
   !> docs/critical_state.md#cohorts]).
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
@@ -697,7 +697,10 @@ contains
     ddsdde = ddsdde*rv
 
     ! the births enter the stored state
-    call merge_births(par, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
+    do k = 1, n
+      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, opn, cn, sn, tn, &
+                                           l1n, l2n, wn)
+    end do
 
     ! (four independent partial sums, so that the loop vectorises, as in hmodel_update)
     chk4 = 0.0_wp
@@ -807,7 +810,7 @@ contains
     sb = sin(a)
   end subroutine birth_angle
 
-  !> The births of weight wb(k) along each direction k enter the stored state. Three cohorts per
+  !> The births of weight wb along direction k enter the stored state. Three cohorts per
   !> direction [choice, docs/critical_state.md#cohorts]: 1 the initial population, 2 the renewed
   !> hexagons that carry force, 3 the renewed hexagons that have opened (carry nothing). The
   !> merge rule when full [choice: never average a closed hexagon with an open one, since the
@@ -820,140 +823,36 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  !> All directions at once: the directions are independent, and each step is done for all of
-  !> them in turn, the merges by merge_lanes [choice: direction by direction, the merges cost as
-  !> much as the renewed cohorts' hexagon solves].
-  pure subroutine merge_births(par, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
+  pure subroutine merge_birth(par, k, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
     type(hmod_params), intent(in) :: par     !! parameters
-    real(wp), intent(in) :: wb(:)          !! weight of the births per direction (-), 0: none
+    integer, intent(in) :: k               !! direction
+    real(wp), intent(in) :: wb             !! weight of the births (-)
     real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
     logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
     real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
-    real(wp) :: l1b, l2b, x(6), bl1(par%ndir), bl2(par%ndir), bc(par%ndir), bs(par%ndir)
-    real(wp) :: bt(par%ndir), tk(par%ndir), sw(par%ndir), x1, x2
-    integer :: n, k, h2, h3, na, ns
-    n = par%ndir
-    ! 1. cohort 2 open after the increment: it joins cohort 3 (mv: cohort 3 open or empty),
-    !    or the two swap (sw: cohort 3 closed again)
-    ! (the conditions as numbers 1 or 0, combined by products: the loop vectorises)
-    na = 0
-    ns = 0
-    do k = 1, n
-      h2 = n + k
-      h3 = 2*n + k
-      x1 = merge(1.0_wp, 0.0_wp, wb(k) > 0.0_wp)*merge(1.0_wp, 0.0_wp, wn(h2) > 0.0_wp) &
-           *merge(1.0_wp, 0.0_wp, opn(h2))
-      x2 = x1*merge(0.0_wp, 1.0_wp, wn(h3) == 0.0_wp)*merge(0.0_wp, 1.0_wp, opn(h3))
-      sw(k) = x2
-      tk(k) = x1 - x2
-      na = na + int(tk(k))
-      ns = ns + int(x2)
-    end do
-    if (ns > 0) then
-      do k = 1, n
-        if (.not. sw(k) > 0.0_wp) cycle
-        h2 = n + k
-        h3 = 2*n + k
+    real(wp) :: l1b, l2b, x(6)
+    integer :: h2, h3
+    h2 = par%ndir + k
+    h3 = 2*par%ndir + k
+    if (wn(h2) > 0.0_wp .and. opn(h2)) then
+      if (wn(h3) == 0.0_wp .or. opn(h3)) then
+        call merge_hex(wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), &
+                       wn(h3), cn(h3), sn(h3), tn(h3), l1n(h3), l2n(h3))
+        wn(h2) = 0.0_wp
+      else
         x = [cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), wn(h2)]
         cn(h2) = cn(h3); sn(h2) = sn(h3); tn(h2) = tn(h3)
         l1n(h2) = l1n(h3); l2n(h2) = l2n(h3); wn(h2) = wn(h3)
         cn(h3) = x(1); sn(h3) = x(2); tn(h3) = x(3)
         l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
-      end do
+      end if
     end if
-    if (na > 0) then
-      call merge_lanes(n, tk, wn(n + 1:2*n), cn(n + 1:2*n), sn(n + 1:2*n), tn(n + 1:2*n), &
-                       l1n(n + 1:2*n), l2n(n + 1:2*n), wn(2*n + 1:3*n), cn(2*n + 1:3*n), &
-                       sn(2*n + 1:3*n), tn(2*n + 1:3*n), l1n(2*n + 1:3*n), l2n(2*n + 1:3*n))
-      do k = 1, n
-        wn(n + k) = (1.0_wp - tk(k))*wn(n + k)
-      end do
-    end if
-    ! 2. the births join cohort 2 (or fill it, when empty)
     call birth_hexagon(par, cb, sb, l1b, l2b)
-    bc = cb
-    bs = sb
-    bt = 0.0_wp
-    bl1 = l1b
-    bl2 = l2b
-    tk = merge(1.0_wp, 0.0_wp, wb > 0.0_wp)
-    call merge_lanes(n, tk, wb, bc, bs, bt, bl1, bl2, wn(n + 1:2*n), cn(n + 1:2*n), &
-                     sn(n + 1:2*n), tn(n + 1:2*n), l1n(n + 1:2*n), l2n(n + 1:2*n))
-  end subroutine merge_births
+    call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
+                   l2n(h2))
+  end subroutine merge_birth
 
-  !> merge_hex(a(k) into b(k)) for the lanes k where take(k) = 1 (then wa(k) > 0), with the
-  !> results of merge_hex: every lane computed alike with merge_hex's series, and chosen by
-  !> factors 1 or 0 of finite values, exactly (a merge lets the compiler put the divisions
-  !> under a condition, and then the loop does not vectorise; every lane is kept finite, so that
-  !> a factor 0 gives 0). The lanes whose differences are beyond the series' range (merge_hex
-  !> takes the intrinsics there) are merged by merge_hex afterwards. [choice: a weight of b
-  !> below tiny(1.0) counts as empty, where merge_hex would average with it]
-  pure subroutine merge_lanes(n, take, wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b)
-    integer, intent(in) :: n                       !! lanes
-    real(wp), intent(in) :: take(n)                !! 1: lane merged (wa > 0), 0: left alone
-    real(wp), intent(in) :: wa(n), ca(n), sa(n), ta(n), l1a(n), l2a(n)  !! hexagons a
-    real(wp), intent(inout) :: wb(n), cb(n), sb(n), tb(n), l1b(n), l2b(n)  !! hexagons b
-    real(wp) :: wt, f, d1, d2, sd, cd, x, x2, dl, q, sr, c, s, tm, l1m, l2m
-    real(wp) :: go, em, sa1, sa2, ser, flag(n), tny
-    integer :: k, nf
-    nf = 0
-    tny = tiny(1.0_wp)
-    do k = 1, n
-      go = take(k)
-      ! 1 where b is empty (weights are >= 0)
-      em = 0.5_wp - sign(0.5_wp, wb(k) - tny)
-      ! (1 - go: no division by 0 in the lanes left alone)
-      wt = (wa(k) + wb(k)) + (1.0_wp - go)
-      f = wa(k)/wt
-      d1 = (wa(k)*0.5_wp*l2a(k)/sa(k) + wb(k)*0.5_wp*l2b(k)/sb(k))/wt
-      d2 = (wa(k)*(l1a(k) - l2a(k)*ca(k)/sa(k)) + wb(k)*(l1b(k) - l2b(k)*cb(k)/sb(k)))/wt
-      tm = (wa(k)*ta(k) + wb(k)*tb(k))/wt
-      sd = sa(k)*cb(k) - ca(k)*sb(k)
-      cd = ca(k)*cb(k) + sa(k)*sb(k)
-      ! the atan series where cd > 0 and |sd| < 0.1 cd (sa1 = 1), else x = 0
-      sa1 = (0.5_wp + sign(0.5_wp, cd - tny))*(0.5_wp + sign(0.5_wp, (0.1_wp*cd - abs(sd)) - tny))
-      x = sa1*(sd/(sa1*cd + (1.0_wp - sa1)))
-      x2 = x*x
-      dl = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
-           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp &
-           - x2*(1.0_wp/15.0_wp - x2*(1.0_wp/17.0_wp)))))))))
-      dl = f*dl
-      ! the rotation series where |dl| < 0.05 (sa2 = 1)
-      sa2 = 0.5_wp + sign(0.5_wp, (5.0e-2_wp - abs(dl)) - tny)
-      x2 = dl*dl
-      q = 1.0_wp - x2*(0.5_wp - x2*(1.0_wp/24.0_wp - x2*(1.0_wp/720.0_wp - x2*(1.0_wp/40320.0_wp))))
-      sr = dl*(1.0_wp - x2*(1.0_wp/6.0_wp - x2*(1.0_wp/120.0_wp - x2*(1.0_wp/5040.0_wp &
-           - x2*(1.0_wp/362880.0_wp)))))
-      c = cb(k)*q - sb(k)*sr
-      s = sb(k)*q + cb(k)*sr
-      l2m = 2.0_wp*d1*s
-      l1m = d2 + 2.0_wp*d1*c
-      ser = sa1*sa2
-      flag(k) = go*(1.0_wp - em)*(1.0_wp - ser)
-      nf = nf + int(flag(k))
-      ! an empty b becomes a; else the mean (series lanes)
-      c = em*ca(k) + (1.0_wp - em)*c
-      s = em*sa(k) + (1.0_wp - em)*s
-      tm = em*ta(k) + (1.0_wp - em)*tm
-      l1m = em*l1a(k) + (1.0_wp - em)*l1m
-      l2m = em*l2a(k) + (1.0_wp - em)*l2m
-      wt = em*wa(k) + (1.0_wp - em)*wt
-      go = go*max(em, ser)
-      cb(k) = go*c + (1.0_wp - go)*cb(k)
-      sb(k) = go*s + (1.0_wp - go)*sb(k)
-      tb(k) = go*tm + (1.0_wp - go)*tb(k)
-      l1b(k) = go*l1m + (1.0_wp - go)*l1b(k)
-      l2b(k) = go*l2m + (1.0_wp - go)*l2b(k)
-      wb(k) = go*wt + (1.0_wp - go)*wb(k)
-    end do
-    if (nf == 0) return
-    do k = 1, n
-      if (flag(k) > 0.0_wp) call merge_hex(wa(k), ca(k), sa(k), ta(k), l1a(k), l2a(k), wb(k), &
-                                           cb(k), sb(k), tb(k), l1b(k), l2b(k))
-    end do
-  end subroutine merge_lanes
-
-  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_births. An empty b
+  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
   !> (wb = 0) becomes a. The mean angle is alpha_b + f (alpha_a - alpha_b), f = wa/(wa + wb),
   !> with the difference from its sine and cosine and (cos, sin) of the mean by rotating b's:
   !> for the small differences and weight fractions of a birth (f of order LAMBDA_H deps_nn)

@@ -38,7 +38,7 @@ module hmod_props
   !> PROPS entries the H-model needs: the renewal entries 11, 12 may be left out (LAMBDA_H = 0)
   integer, parameter, public :: HMOD_NPROPS_MIN = 10
   !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
-  !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_births);
+  !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_birth);
   !> the renewed cohorts are empty in dilative directions, so a call costs about twice the
   !> paper model's, docs/critical_state.md#cohorts]
   integer, parameter, public :: NCOH_RENEW = 3
