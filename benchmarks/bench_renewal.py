@@ -15,7 +15,7 @@ compiled loops (hmicro._testing), two measures:
 Each figure is the minimum over interleaved repetitions (paper, renewal, paper, ...); the
 spread of the per-repetition ratios is printed beside it. Needs the test build. Not a test:
 prints figures only.
-Usage: python benchmarks/bench_renewal.py [--reps N] [--calls N] [--stretch N]
+Usage: python benchmarks/bench_renewal.py [--reps N] [--calls N] [--stretch N] [--scale X]
 """
 import argparse
 import os
@@ -51,10 +51,13 @@ def main():
     ap.add_argument("--calls", type=int, default=2000, help="calls per repetition")
     ap.add_argument("--stretch", type=int, default=10,
                     help="calls per stretch along the path (10: 1 %% of axial strain)")
+    ap.add_argument("--scale", type=float, default=1.0,
+                    help="the increment times this factor (1: 1e-3 axial)")
     args = ap.parse_args()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"# NDIR 90, LAMBDA_H 10, ALPHA_BIRTH 51; {args.reps} interleaved repetitions of "
-          f"{args.calls} calls; path stretches of {args.stretch} calls; load average "
+          f"{args.calls} calls; path stretches of {args.stretch} calls; increment "
+          f"{1e-3*args.scale:g} axial; load average "
           f"{load:.2f} at start")
     nstretch = max(1, args.calls//args.stretch)
     for axial in (0.01, 0.10):
@@ -66,6 +69,7 @@ def main():
         for _ in range(args.reps):
             for k, m in mats.items():
                 p, d = states[k]
+                d = d*args.scale
                 tpath[k].append(path_time(p, d, m.props, args.stretch, nstretch))
                 tsame[k].append(kernel_time(p, d, m.props, args.calls))
         print(f"axial {100*axial:.0f} %, along a path: {summary(tpath)}")
