@@ -1,9 +1,9 @@
 """Thin, typed access to the compiled kernel (``hmicro._kernel``): string decoding and
 status codes turned into exceptions. No physics here.
 
-This is the one module of the package that imports ``hmicro._kernel``: every other module
-reaches the kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on
-them).
+This is the one module of the package that imports ``hmicro._kernel`` and ``hmicro._point``
+(the C entry of a material point over ``hmicro_update``): every other module reaches the
+kernel through the functions below (or :mod:`hmicro.kernel.layouts`, built on them).
 """
 from __future__ import annotations
 
@@ -12,13 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _kernel
+from .. import _kernel, _point
 from .._errors import error_class
 
 __all__ = ["check", "message", "status_info", "prop_table",
            "state_row", "layout_of_props", "model_info", "models",
            "nstatv_for", "alpha0_range", "sphere_rules", "sphere_points", "trial", "trial_into",
-           "update",
+           "update", "update_batch", "Point", "compiled_point",
            "mixed_step", "hmodel_fabric", "microdir_fabric", "extension_dir",
            "DRV_NO_CONVERGENCE", "DRV_SINGULAR"]
 
@@ -106,12 +106,13 @@ def extension_dir() -> Path:
     return Path(_kernel.__file__).resolve().parent
 
 
-#: One UMAT call from a state that is left as it is (``hm_trial``, the entry of
-#: :class:`~hmicro.MaterialPoint`): ``trial(stress, statev, dstrain, props, info)`` returns
+#: One UMAT call from a state that is left as it is (``hm_trial``, the f2py entry that
+#: :class:`~hmicro.MaterialPoint` takes for what :data:`Point` does not: an increment or a
+#: state to convert first): ``trial(stress, statev, dstrain, props, info)`` returns
 #: (stress, statev, ddsdde, nsub, status), the first three new arrays; ``info`` (float64,
 #: 4 entries, the caller's buffer) receives the details of a refusal for :func:`check`.
 #: NTENS = 4 or 6, with NDI = 3 and NSHR = NTENS - 3. The compiled function itself, with no
-#: Python wrapper: it is the hot path of a material point.
+#: Python wrapper.
 trial = _kernel.hm_trial
 
 #: :data:`trial` into the caller's arrays: ``trial_into(stress, statev, dstrain, props, info,
@@ -120,10 +121,94 @@ trial = _kernel.hm_trial
 trial_into = _kernel.hm_trial_into
 
 
+#: The C entry of a material point (``hmicro._point.Point(props, ntens, nstatv)``, a thin
+#: layer over ``hmicro_update``): PROPS, a state (stress, statev, strain, ddsdde) and the outputs
+#: of a trial in memory it owns, seen as NumPy views; ``trial(dstrain)``, ``update(dstrain)``,
+#: ``commit()``, ``set_state(...)`` on its own state, ``trial_from(stress0, statev0, dstrain)``
+#: (the arguments and results of :data:`trial`) and ``trial_into(stress0, statev0, dstrain,
+#: stress, ddsdde, statev)`` from a given one. Every call returns the kernel's status; the
+#: details of a refusal are in its ``info`` (for :func:`check`). Arguments of another type or
+#: size are a TypeError or ValueError before the kernel is called. PROPS are not checked at
+#: creation: :func:`compiled_point` does.
+Point = _point.Point
+
+
+def compiled_point(props, ntens: int, nstatv: int | None = None) -> Point:
+    """A :data:`Point` for ``props``, validated once by the kernel (ConfigurationError when
+    they are not admissible or ``nstatv`` is fewer than the state variables they need;
+    default: that number)."""
+    props = np.ascontiguousarray(props, dtype=np.float64)
+    need = nstatv_for(props)
+    nstatv = need if nstatv is None else int(nstatv)
+    if nstatv < need:
+        raise error_class("NSTATV")(f"compiled_point: nstatv = {nstatv}, the material needs "
+                                    f"{need} state variables", 23, "NSTATV", False)
+    return Point(props, int(ntens), nstatv)
+
+
 def update(stress, statev, dstrain, props, ndi: int, nshr: int):
     """One UMAT call in place (``hm_update``): ``stress`` and ``statev`` are updated (left as
     they came in when refused); returns (ddsdde, nsub, status, info)."""
     return _kernel.hm_update(stress, statev, dstrain, props, ndi, nshr)
+
+
+def _points(a, name: str, npt: int | None = None) -> np.ndarray:
+    """``a`` as it is if it is a float64, C-contiguous (npt, n) array (updated in place)."""
+    if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.ndim == 2
+            and a.flags.c_contiguous and a.flags.writeable):
+        raise ValueError(f"{name} must be a writeable, C-contiguous float64 array of shape "
+                         f"(npt, n): it is updated in place")
+    if npt is not None and a.shape[0] != npt:
+        raise ValueError(f"{name} has {a.shape[0]} rows, stress has {npt} (one row a point)")
+    return a
+
+
+def update_batch(props, stress: np.ndarray, statev: np.ndarray, dstrain, ddsdde=None):
+    """Many UMAT calls with the same PROPS in one kernel call (``hm_update_batch``, the C entry
+    ``hmicro_update_batch``): what does not change between the points (the layout, PROPS, the
+    H-model's direction set) is prepared once, and every point is updated exactly as one
+    :func:`update` call would update it, bit for bit.
+
+    Parameters
+    ----------
+    props : array_like
+        PROPS, shared by all points.
+    stress : numpy.ndarray
+        (npt, ntens) float64, C-contiguous: row i is point i's STRESS (tension positive),
+        updated in place. NTENS = 4 or 6 (NDI = 3, NSHR = NTENS - 3).
+    statev : numpy.ndarray
+        (npt, nstatv) float64, C-contiguous: row i is point i's STATEV, updated in place.
+    dstrain : array_like
+        (npt, ntens): the strain increments (engineering shear).
+    ddsdde : numpy.ndarray, optional
+        (npt, ntens, ntens) float64, C-contiguous, to write the tangents into (else made).
+
+    Returns
+    -------
+    ddsdde : numpy.ndarray
+        (npt, ntens, ntens): ``ddsdde[i]`` is point i's DDSDDE (the identity where refused); a
+        transposed view of the array the kernel fills (Fortran order per point).
+    status : numpy.ndarray
+        (npt,) int32: 0, or the code of point i's refusal (its stress and state are then as
+        they came in; the other points go on). :func:`message` words it (info zeros).
+    """
+    stress = _points(stress, "stress")
+    npt, ntens = stress.shape
+    statev = _points(statev, "statev", npt)
+    de = np.ascontiguousarray(dstrain, dtype=np.float64)
+    if de.shape != stress.shape:
+        raise ValueError(f"dstrain has shape {de.shape}, stress {stress.shape}")
+    if ddsdde is None:
+        ddsdde = np.empty((npt, ntens, ntens))
+    elif not (isinstance(ddsdde, np.ndarray) and ddsdde.dtype == np.float64
+              and ddsdde.shape == (npt, ntens, ntens) and ddsdde.flags.c_contiguous):
+        raise ValueError(f"ddsdde must be a C-contiguous float64 array of shape "
+                         f"({npt}, {ntens}, {ntens})")
+    status = np.zeros(npt, dtype=np.int32)
+    if npt > 0:
+        _kernel.hm_update_batch(stress.T, statev.T, ddsdde.T, de.T,
+                                np.ascontiguousarray(props, dtype=np.float64), status)
+    return ddsdde.transpose(0, 2, 1), status
 
 
 def mixed_step(props, ndi: int, nshr: int, stress, statev, strain, ddsdde, eps0, eps_end,
