@@ -13,7 +13,8 @@ through sub-increments (DE_SUB = 2e-5: the scalar hexagon solve), cyclic shear, 
 extension, an anisotropic initial stress and NTENS = 6.
 With --md, the microdirectional model's paths instead (paths_md). With --renew, the same H-model
 paths with hexagon renewal on (LAMBDA_H = 10, ALPHA_BIRTH = 51, docs/critical_state.md), plus
-one with the void-ratio birth rule (ALPHA_BIRTH = 0); cmp then also prints, per path, the
+three with births from a void ratio (ALPHA_BIRTH = 0: RENEW_RULE 0, 1 and 3); cmp then also
+prints, per path, the
 largest difference relative to the largest magnitude of its column (stress, STATEV entry,
 DDSDDE entry), for changes that are meant to move results by round-off only.
 """
@@ -71,6 +72,10 @@ def paths(renew=False):
     if renew:
         extra["drained_comp_void_rule"] = drained(
             hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0), -1e-3, 100)
+        extra["drained_comp_packing"] = drained(
+            hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=1), -1e-3, 100)
+        extra["drained_comp_packing_open_loss"] = drained(
+            hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=3), -1e-3, 100)
     return extra | {
         "drained_comp": drained(t2, -1e-4, 400),
         "drained_ext": drained(t2, 1e-4, 300),

@@ -726,14 +726,17 @@ contains
                                            l1n, l2n, wn)
     end do
 
-    ! (four independent partial sums, so that the loop vectorises, as in hmodel_update)
+    ! (the six blocks summed hexagon by hexagon first, into fh, no longer needed; then four
+    ! independent partial sums: both loops vectorise)
+    do h = 1, nh
+      fh(h) = ((cn(h) + sn(h)) + (tn(h) + l1n(h))) + (l2n(h) + wn(h))
+    end do
     chk4 = 0.0_wp
     do h = 1, nh - 3, 4
-      chk4 = chk4 + ((cn(h:h + 3) + sn(h:h + 3)) + (tn(h:h + 3) + l1n(h:h + 3)) &
-                     + (l2n(h:h + 3) + wn(h:h + 3)))
+      chk4 = chk4 + fh(h:h + 3)
     end do
     do h = 4*(nh/4) + 1, nh
-      chk4(1) = chk4(1) + ((cn(h) + sn(h)) + (tn(h) + l1n(h)) + (l2n(h) + wn(h)))
+      chk4(1) = chk4(1) + fh(h)
     end do
     chk = asum + wsum + sum(sig) + sum(ddsdde) + ((chk4(1) + chk4(2)) + (chk4(3) + chk4(4)))
     if (.not. finite(chk)) then
