@@ -482,9 +482,10 @@ contains
                          dl(a:b), bad(a:b), ngood)
         prev(a:b) = dl(a:b)
         if (present(open1)) then
-          if (open1 .and. ngood < b - a + 1) &
+          if (open1 .and. ngood < b - a + 1) then
             call batch_open1(p, sidem, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
                              dl(a:b), prev(a:b), bad(a:b), ngood)
+          end if
         end if
         if (ngood > 0) then
           call batch_newton(p, b - a + 1, l1(a:b), l2(a:b), c0(a:b), s0(a:b), t0(a:b), &
