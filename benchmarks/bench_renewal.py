@@ -15,7 +15,10 @@ compiled loops (hmicro._testing), two measures:
 Each figure is the minimum over interleaved repetitions (paper, renewal, paper, ...); the
 spread of the per-repetition ratios is printed beside it. Needs the test build. Not a test:
 prints figures only.
+The renewal rule: births at 51 deg (RENEW_RULE 0, the default here) or, with --rule 1, births
+at the packing's void ratio (RENEW_RULE 1, ALPHA_BIRTH 0: the best rule of the docs).
 Usage: python benchmarks/bench_renewal.py [--reps N] [--calls N] [--stretch N] [--scale X]
+       [--rule 0|1]
 """
 import argparse
 import os
@@ -53,16 +56,20 @@ def main():
                     help="calls per stretch along the path (10: 1 %% of axial strain)")
     ap.add_argument("--scale", type=float, default=1.0,
                     help="the increment times this factor (1: 1e-3 axial)")
+    ap.add_argument("--rule", type=int, default=0, choices=(0, 1),
+                    help="RENEW_RULE: 0 births at 51 deg, 1 at the packing's void ratio")
     args = ap.parse_args()
+    ab = 51.0 if args.rule == 0 else 0.0
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"# NDIR 90, LAMBDA_H 10, ALPHA_BIRTH 51; {args.reps} interleaved repetitions of "
+    print(f"# NDIR 90, LAMBDA_H 10, ALPHA_BIRTH {ab:g}, RENEW_RULE {args.rule}; {args.reps} interleaved repetitions of "
           f"{args.calls} calls; path stretches of {args.stretch} calls; increment "
           f"{1e-3*args.scale:g} axial; load average "
           f"{load:.2f} at start")
     nstretch = max(1, args.calls//args.stretch)
     for axial in (0.01, 0.10):
         mats = {"paper": hmicro.HModel.paper_table2(ndir=90),
-                "renewal": hmicro.HModel.paper_table2(ndir=90, lambda_h=10.0, alpha_birth=51.0)}
+                "renewal": hmicro.HModel.paper_table2(ndir=90, lambda_h=10.0, alpha_birth=ab,
+                                                       renew_rule=args.rule)}
         states = {k: sliding_state(m, axial=axial, steps=int(axial*1000)) for k, m in mats.items()}
         tpath = {k: [] for k in mats}
         tsame = {k: [] for k in mats}
