@@ -296,6 +296,42 @@ def test_tangent_with_renew_rule(rule):
     assert_tangent(point, deps, rtol=1e-6)
 
 
+def _cohorts(point):
+    """Weights (NCOH, NDIR) and which hexagons have contact 1 open (d1 = l2/(2 sin(alpha))
+    >= 2 r_g, written as the kernel tests it) in the point's state."""
+    mat = point.material
+    n = mat.ndir
+    names = mat.statev_names
+    blk = lambda b: point.statev[names.index(f"{b}_1_001"):][:3*n].reshape(3, n)
+    w = blk("W")
+    return w, (w > 0) & (0.5*blk("L2") >= 2.0*mat.rg*blk("SINA"))
+
+
+@pytest.mark.parametrize("rule", [2, 3])
+def test_open_weight_that_does_not_suffice(rule):
+    """Loss rule 2 where a dilative direction's loss Omega (1 - exp(LAMBDA_H deps_nn)) exceeds
+    its open weight (just after the first births, whose hexagons are just touching, hence
+    open): the open cohorts are lost entirely, the closed ones keep Omega exp(LAMBDA_H
+    deps_nn) between them, so every direction's total weight still follows the law; and
+    DDSDDE equals a central finite difference there too (h = 1e-8, 1e-6 relative)."""
+    mat = renewal(alpha_birth=0.0 if rule & 1 else 51.0, renew_rule=rule)
+    point = loaded(mat, 1)
+    deps = np.array([6e-4, 5e-4, 0.0, 3e-4])            # dilative in every direction
+    n = mat.ndir
+    th = np.pi*np.arange(n)/n
+    en = -(np.cos(th)**2*deps[0] + np.sin(th)**2*deps[1] + np.sin(th)*np.cos(th)*deps[3])
+    w, op = _cohorts(point)
+    om, wo = w.sum(axis=0), (w*op).sum(axis=0)
+    lost = om*(1.0 - np.exp(mat.lambda_h*en))
+    full = (wo > 0) & (wo < om) & (wo < 0.9*lost)        # open and closed, open weight short
+    assert np.all(en < 0) and np.count_nonzero(full) >= 3
+    assert_tangent(point, deps, rtol=1e-6)
+    point.update(deps)
+    w1, _ = _cohorts(point)
+    np.testing.assert_allclose(w1.sum(axis=0), om*np.exp(mat.lambda_h*en), rtol=1e-12)
+    assert np.all(w1[:, full][op[:, full]] == 0.0)        # the open cohorts are lost
+
+
 def test_loss_rule_acts_only_where_open_and_closed_meet():
     """Rule 2 differs from rule 0 only where a dilative direction holds both open and closed
     cohorts. In drained compression that happens only briefly near the start (in the
