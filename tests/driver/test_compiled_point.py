@@ -204,6 +204,14 @@ def test_out_arrays_sharing_memory_are_refused(mat):
         pt._c.trial_into(pt.stress, pt.statev, D, buf[:4], dd, buf[2:n + 2])
     with pytest.raises(ValueError, match="out must"):
         pt.trial(D, out=(np.empty(4), dd, pt.statev[:]))
+    # out arrays overlapping each other: refused by MaterialPoint.trial too (the f2py way it
+    # takes after the C entry's refusal wrote stress over the STATEV header, silently)
+    before = pt.statev.copy()
+    for out in ((buf[:4], dd, buf[:n]), (np.empty(4), buf[:16].reshape(4, 4, order="F"),
+                                        buf[:n])):
+        with pytest.raises(ValueError, match="out must"):
+            pt.trial(D, out=out)
+    assert np.array_equal(pt.statev, before)
 
 
 def test_copies_and_pickles_have_their_own_entry(mat):

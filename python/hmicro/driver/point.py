@@ -261,10 +261,12 @@ class MaterialPoint:
         """trial(dstrain, out) the f2py way (hm_trial_into), for what the C entry refuses:
         the errors of a bad ``out`` or ``dstrain``, or the call with a converted increment."""
         stress, ddsdde, statev = out
-        if any(isinstance(o, np.ndarray) and np.may_share_memory(o, x)
-               for o in (stress, ddsdde, statev) for x in (self.stress, self.statev)):
+        arrays = [o for o in out if isinstance(o, np.ndarray)]
+        # (the C entry refuses these too, then this way is taken: the check must be made here)
+        if any(np.may_share_memory(o, x) for o in arrays for x in (self.stress, self.statev)) or \
+                any(np.may_share_memory(a, b) for i, a in enumerate(arrays) for b in arrays[:i]):
             raise ValueError("trial: out must not share memory with the point's own stress "
-                             "or statev")
+                             "or statev nor with each other")
         dstrain = self._dstrain(dstrain)
         try:
             _nsub, status = _trial_into(self.stress, self.statev, dstrain, self._props,
