@@ -41,6 +41,7 @@ typedef struct {
     int nsub;            /* sub-increments of the last successful update or commit */
     int trial_nsub;      /* of the last trial (trial, trial_from, trial_into) */
     int trial_ok;        /* the trial buffers hold a successful trial from the state */
+    int commit_nsub;     /* of the trial in the trial buffers (trial_from/into do not touch it) */
     double *props, *stress, *statev, *strain, *ddsdde;
     double *tstress, *tstatev, *tddsdde, *info;
     double tdstrain[NTENS_MAX];
@@ -175,6 +176,7 @@ static PyObject *Point_trial(PointObject *self, PyObject *dstrain)
     int status = call_kernel(self, self->stress, self->statev, d, self->tstress, self->tstatev,
                              self->tddsdde, &self->trial_nsub);
     self->trial_ok = status == 0;
+    self->commit_nsub = self->trial_nsub;
     memcpy(self->tdstrain, d, sizeof(double)*(size_t)self->ntens);
     return PyLong_FromLong(status);
 }
@@ -222,7 +224,7 @@ static PyObject *Point_commit(PointObject *self, PyObject *Py_UNUSED(ignored))
     memcpy(self->ddsdde, self->tddsdde, sizeof(double)*(size_t)(self->ntens*self->ntens));
     for (int i = 0; i < self->ntens; i++)
         self->strain[i] = self->strain[i] + self->tdstrain[i];
-    self->nsub = self->trial_nsub;
+    self->nsub = self->commit_nsub;
     self->trial_ok = 0;
     Py_RETURN_NONE;
 }

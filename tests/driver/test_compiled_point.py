@@ -113,6 +113,22 @@ def test_bad_increment_is_refused_before_the_kernel(mat, d, error):
     c.commit()                                     # the trial before is still the last one
 
 
+def test_commit_counts_the_sub_increments_of_its_trial(mat):
+    """commit() makes the last trial() the state with that trial's sub-increments: a
+    trial_from or trial_into in between (from another state, another increment) changes
+    neither what is committed nor its nsub."""
+    c = hmicro.MaterialPoint(mat, p0=P0).compiled()
+    assert c.trial(D*1e-2) == 0 and c.trial_nsub == 1
+    keep = c.trial_stress.copy()
+    big = np.array([-1.5e-2, 0.0, 0.0, 0.0])         # two sub-increments at DE_SUB = 1e-2
+    assert c.trial_from(None, None, big)[3] == 2
+    n = c.nstatv
+    assert c.trial_into(None, None, big, np.empty(4), np.empty((4, 4), order="F"),
+                        np.empty(n)) == 0
+    c.commit()
+    assert c.nsub == 1 and _same((c.stress,), (keep,))
+
+
 @pytest.mark.parametrize("d, status", [([-1e-4, np.nan, 0.0, 0.0], 10),
                                        ([-1e-4, np.inf, 0.0, 0.0], 10),
                                        ([-0.2, 0.0, 0.0, 0.0], 11)], ids=["nan", "inf", "too-large"])
