@@ -210,3 +210,7 @@ def test_python_update_batch_equals_single_updates():
     assert set(np.flatnonzero(st_b)) == set(refused)
     with pytest.raises(ValueError, match="in place"):
         api.update_batch(props, np.asfortranarray(s_b), v_b, dstran.T)   # not C-contiguous
+    ro = np.empty((s_b.shape[0], 4, 4))
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match="writeable"):
+        api.update_batch(props, s_b, v_b, dstran.T, ro)                  # ddsdde read-only

@@ -190,7 +190,8 @@ def update_batch(props, stress: np.ndarray, statev: np.ndarray, dstrain, ddsdde=
         transposed view of the array the kernel fills (Fortran order per point).
     status : numpy.ndarray
         (npt,) int32: 0, or the code of point i's refusal (its stress and state are then as
-        they came in; the other points go on). :func:`message` words it (info zeros).
+        they came in; the other points go on). The batch returns no details of a refusal:
+        :func:`update` on that point's arrays gives them (its info) for :func:`message`.
     """
     stress = _points(stress, "stress")
     npt, ntens = stress.shape
@@ -201,8 +202,9 @@ def update_batch(props, stress: np.ndarray, statev: np.ndarray, dstrain, ddsdde=
     if ddsdde is None:
         ddsdde = np.empty((npt, ntens, ntens))
     elif not (isinstance(ddsdde, np.ndarray) and ddsdde.dtype == np.float64
-              and ddsdde.shape == (npt, ntens, ntens) and ddsdde.flags.c_contiguous):
-        raise ValueError(f"ddsdde must be a C-contiguous float64 array of shape "
+              and ddsdde.shape == (npt, ntens, ntens) and ddsdde.flags.c_contiguous
+              and ddsdde.flags.writeable):
+        raise ValueError(f"ddsdde must be a writeable, C-contiguous float64 array of shape "
                          f"({npt}, {ntens}, {ntens})")
     status = np.zeros(npt, dtype=np.int32)
     if npt > 0:
