@@ -481,7 +481,8 @@ static int Point_setup(PointObject *self, PyObject *props, int ntens, int nstatv
     npy_intp np_ = PyArray_DIM(p, 0);
     if (np_ < 1 || np_ > 100000) {
         Py_DECREF(p);
-        PyErr_SetString(PyExc_ValueError, "Point: props must have at least one entry");
+        PyErr_Format(PyExc_ValueError, "Point: props must have 1 to 100000 entries, not %zd",
+                     (Py_ssize_t)np_);
         return -1;
     }
     size_t n = (size_t)ntens, nv = (size_t)nstatv, nn = n*n;

@@ -207,6 +207,9 @@ def test_compiled_point_checks_props_once(mat):
         K.compiled_point(mat.props, 4, mat.nstatv - 1)
     with pytest.raises(ValueError, match="ntens"):
         K.Point(mat.props, 3, mat.nstatv)
+    for props in ([], np.zeros(100001)):
+        with pytest.raises(ValueError, match="1 to 100000 entries"):
+            K.Point(props, 4, mat.nstatv)
 
 
 def test_out_arrays_sharing_memory_are_refused(mat):
