@@ -113,6 +113,22 @@ def test_bad_increment_is_refused_before_the_kernel(mat, d, error):
     c.commit()                                     # the trial before is still the last one
 
 
+def test_commit_counts_the_sub_increments_of_its_trial(mat):
+    """commit() makes the last trial() the state with that trial's sub-increments: a
+    trial_from or trial_into in between (from another state, another increment) changes
+    neither what is committed nor its nsub."""
+    c = hmicro.MaterialPoint(mat, p0=P0).compiled()
+    assert c.trial(D*1e-2) == 0 and c.trial_nsub == 1
+    keep = c.trial_stress.copy()
+    big = np.array([-1.5e-2, 0.0, 0.0, 0.0])         # two sub-increments at DE_SUB = 1e-2
+    assert c.trial_from(None, None, big)[3] == 2
+    n = c.nstatv
+    assert c.trial_into(None, None, big, np.empty(4), np.empty((4, 4), order="F"),
+                        np.empty(n)) == 0
+    c.commit()
+    assert c.nsub == 1 and _same((c.stress,), (keep,))
+
+
 @pytest.mark.parametrize("d, status", [([-1e-4, np.nan, 0.0, 0.0], 10),
                                        ([-1e-4, np.inf, 0.0, 0.0], 10),
                                        ([-0.2, 0.0, 0.0, 0.0], 11)], ids=["nan", "inf", "too-large"])
@@ -191,6 +207,9 @@ def test_compiled_point_checks_props_once(mat):
         K.compiled_point(mat.props, 4, mat.nstatv - 1)
     with pytest.raises(ValueError, match="ntens"):
         K.Point(mat.props, 3, mat.nstatv)
+    for props in ([], np.zeros(100001)):
+        with pytest.raises(ValueError, match="1 to 100000 entries"):
+            K.Point(props, 4, mat.nstatv)
 
 
 def test_out_arrays_sharing_memory_are_refused(mat):
@@ -204,6 +223,14 @@ def test_out_arrays_sharing_memory_are_refused(mat):
         pt._c.trial_into(pt.stress, pt.statev, D, buf[:4], dd, buf[2:n + 2])
     with pytest.raises(ValueError, match="out must"):
         pt.trial(D, out=(np.empty(4), dd, pt.statev[:]))
+    # out arrays overlapping each other: refused by MaterialPoint.trial too (the f2py way it
+    # takes after the C entry's refusal wrote stress over the STATEV header, silently)
+    before = pt.statev.copy()
+    for out in ((buf[:4], dd, buf[:n]), (np.empty(4), buf[:16].reshape(4, 4, order="F"),
+                                        buf[:n])):
+        with pytest.raises(ValueError, match="out must"):
+            pt.trial(D, out=out)
+    assert np.array_equal(pt.statev, before)
 
 
 def test_copies_and_pickles_have_their_own_entry(mat):
