@@ -54,6 +54,12 @@ def need(exe, material, ntens, p0, extra=2_000_000) -> int:
 def main():
     cases = [("H-model", hmicro.HModel.paper_table2(ndir=90), 4, 200e3),
              ("H-model", hmicro.HModel.paper_table2(ndir=720), 4, 200e3),
+             ("H-model, renewal", hmicro.HModel.paper_table2(ndir=90, lambda_h=10.0,
+                                                             alpha_birth=0.0, renew_rule=1),
+              4, 200e3),
+             ("H-model, renewal", hmicro.HModel.paper_table2(ndir=720, lambda_h=10.0,
+                                                             alpha_birth=0.0, renew_rule=1),
+              4, 200e3),
              ("microdirectional", hmicro.MicroDirectional.paper_table1(ndir=151), 6, 109e3),
              ("microdirectional", hmicro.MicroDirectional.paper_table1(ndir=295), 6, 109e3)]
     with tempfile.TemporaryDirectory() as d:
