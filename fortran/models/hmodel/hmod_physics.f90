@@ -456,6 +456,8 @@ contains
     ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H where
     ! dilative, the births' weight
     real(wp) :: enk(par%ndir), etk(par%ndir), ek(par%ndir), gk(par%ndir)
+    ! per hexagon: n.deps.n and t.deps.t of its direction
+    real(wp) :: enh(par%ndir*par%ncoh), eth(par%ndir*par%ncoh)
     real(wp) :: wb(par%ndir)
     ! per hexagon: its survival factor over the increment and d log(factor)/d en (loss_fractions)
     real(wp) :: fh(par%ndir*par%ncoh), gh(par%ndir*par%ncoh)
@@ -467,12 +469,13 @@ contains
     real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bw(max(CHUNK, par%ndir))
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    integer :: breg(CHUNK), fl(par%ndir + 1), nfill
+    integer :: breg(CHUNK), fl(par%ndir*par%ncoh + 1), nfill
     real(wp) :: zin(4, 2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
+    integer :: ia, ib
     logical :: ok
 
     info = 0.0_wp
@@ -526,104 +529,116 @@ contains
     end if
     call birth_angle(par, eb, cb, sb)
 
-    ! Each cohort's hexagons with weight, solved in place (no packing) on the runs of consecutive
-    ! directions they fill (the renewed cohorts fill the arcs of contractive directions); their
-    ! Love terms, with the new cohort weight W' folded in, summed per direction (q*), so that
-    ! one Love pass over the directions takes every cohort and the births [choice: the Love
-    ! sums are linear in the hexagon terms; this changes their rounding only]. Empty hexagons
-    ! (W = 0) are not solved: they keep their state (copied above) and add nothing.
+    ! The hexagons with weight, solved in place (no packing) on the runs of consecutive
+    ! hexagons with weight in the state's order (cohort by cohort, direction by direction): a
+    ! run may cross from one cohort into the next (the renewed cohorts fill the arcs of
+    ! contractive directions, which meet across the cohort boundary at theta = 0 deg) [choice:
+    ! fewer, longer batches; the batch solves each hexagon on its own, so this changes
+    ! nothing in the results]. Their Love terms, with the new cohort weight W' folded in, summed
+    ! per direction (q*), in cohort order, so that one Love pass over the directions takes every
+    ! cohort and the births [choice: the Love sums are linear in the hexagon terms; this
+    ! changes their rounding only]. Empty hexagons (W = 0) are not solved: they keep their
+    ! state (copied above) and add nothing.
     q1 = 0.0_wp; q2 = 0.0_wp; qv = 0.0_wp; q1e = 0.0_wp; q1t = 0.0_wp
     q2e = 0.0_wp; q2t = 0.0_wp; qve = 0.0_wp; qvt = 0.0_wp
+    ! the strains of every hexagon's direction, and the flags of the runs (vectorised), then one
+    ! pass over them
+    nfill = 0
     do coh = 1, nc
       ho = (coh - 1)*n
-      ! the runs: flags first (vectorised), then one pass over them
-      nfill = 0
       do k = 1, n
-        fl(k) = merge(1, 0, statev(iw + ho + k) > 0.0_wp)
-        nfill = nfill + fl(k)
+        enh(ho + k) = enk(k)
+        eth(ho + k) = etk(k)
+        fl(ho + k) = merge(1, 0, statev(iw + ho + k) > 0.0_wp)
+        nfill = nfill + fl(ho + k)
       end do
-      if (nfill == 0) cycle
-      fl(n + 1) = 0
-      kr = 1
-      do while (kr <= n)
-        if (fl(kr) == 0) then
-          kr = kr + 1
-          cycle
-        end if
-        kb = kr
-        if (nfill == n) then
-          kb = n
-        else
-          do while (fl(kb + 1) /= 0)
-            kb = kb + 1
+    end do
+    fl(nh + 1) = 0
+    kr = 1
+    do while (kr <= nh)
+      if (fl(kr) == 0) then
+        kr = kr + 1
+        cycle
+      end if
+      kb = kr
+      if (nfill == nh) then
+        kb = nh
+      else
+        do while (fl(kb + 1) /= 0)
+          kb = kb + 1
+        end do
+      end if
+      do h = kr, kb, CHUNK
+        nk = min(CHUNK, kb - h + 1)
+        if (m == 1) then
+          call hex_solve_batch(hp, nk, enh(h:h + nk - 1), eth(h:h + nk - 1), &
+                               statev(il1 + h:il1 + h + nk - 1), &
+                               statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
+                               statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
+                               l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
+                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+          if (.not. ok) then
+            do i = 1, nk
+              if (breg(i) == -99) exit
+            end do
+            k = mod(h + i - 2, n) + 1
+            status = HM_ERR_NO_CONVERGENCE
+            info(1) = real(k, wp)
+            info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
+            return
+          end if
+          ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
+          do i = 1, nk
+            ml1(i) = -l1n(h + i - 1)
+            ml2(i) = -l2n(h + i - 1)
           end do
-        end if
-        do k0 = kr, kb, CHUNK
-          nk = min(CHUNK, kb - k0 + 1)
-          h = ho + k0
-          if (m == 1) then
-            call hex_solve_batch(hp, nk, enk(k0:k0 + nk - 1), etk(k0:k0 + nk - 1), &
-                                 statev(il1 + h:il1 + h + nk - 1), &
-                                 statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
-                                 statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
-                                 l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+        else
+          ! sub-increments: the scalar path, sensitivities carried (hex_chain)
+          do i = 1, nk
+            hk = h + i - 1
+            k = mod(hk - 1, n) + 1
+            c = statev(ic + hk)
+            s = statev(is + hk)
+            t = statev(it + hk)
+            l1 = statev(il1 + hk)
+            l2 = statev(il2 + hk)
+            call hex_chain(hp, m, rm, expm_small(-enk(k)*rm), expm_small(-etk(k)*rm), &
+                           l1, l2, c, s, t, r, zin, ok)
             if (.not. ok) then
-              do i = 1, nk
-                if (breg(i) == -99) exit
-              end do
               status = HM_ERR_NO_CONVERGENCE
-              info(1) = real(k0 + i - 1, wp)
-              info(2) = 180.0_wp*real(k0 + i - 2, wp)/real(n, wp)
+              info(1) = real(k, wp)
+              info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
               return
             end if
-            ! d/d(en, et) = d/d(l1, l2) times (-l1, -l2)
-            do i = 1, nk
-              ml1(i) = -l1n(h + i - 1)
-              ml2(i) = -l2n(h + i - 1)
+            do j = 1, 2
+              bds1(j, i) = dot_product(r%ds1, zin(:, j))
+              bds2(j, i) = dot_product(r%ds2, zin(:, j))
+              bdv(j, i) = dot_product(r%dv, zin(:, j))
             end do
-          else
-            ! sub-increments: the scalar path, sensitivities carried (hex_chain)
-            do i = 1, nk
-              k = k0 + i - 1
-              hk = h + i - 1
-              c = statev(ic + hk)
-              s = statev(is + hk)
-              t = statev(it + hk)
-              l1 = statev(il1 + hk)
-              l2 = statev(il2 + hk)
-              call hex_chain(hp, m, rm, expm_small(-enk(k)*rm), expm_small(-etk(k)*rm), &
-                             l1, l2, c, s, t, r, zin, ok)
-              if (.not. ok) then
-                status = HM_ERR_NO_CONVERGENCE
-                info(1) = real(k, wp)
-                info(2) = 180.0_wp*real(k - 1, wp)/real(n, wp)
-                return
-              end if
-              do j = 1, 2
-                bds1(j, i) = dot_product(r%ds1, zin(:, j))
-                bds2(j, i) = dot_product(r%ds2, zin(:, j))
-                bdv(j, i) = dot_product(r%dv, zin(:, j))
-              end do
-              bc(i) = r%c
-              bsn(i) = r%s
-              tn(hk) = r%t
-              l1n(hk) = l1
-              l2n(hk) = l2
-              breg(i) = r%regime
-              bs1(i) = r%s1
-              bs2(i) = r%s2
-              bv(i) = r%v
-              ml1(i) = 1.0_wp
-              ml2(i) = 1.0_wp
-            end do
-          end if
-          ! the new state and the direction's Love terms, all hexagons of the run alike (no
-          ! running sum: it vectorises); d(W' v s)/d en = W' (d(v s)/d en + g v s): the
-          ! weight's sensitivity
-          do i = 1, nk
-            k = k0 + i - 1
+            bc(i) = r%c
+            bsn(i) = r%s
+            tn(hk) = r%t
+            l1n(hk) = l1
+            l2n(hk) = l2
+            breg(i) = r%regime
+            bs1(i) = r%s1
+            bs2(i) = r%s2
+            bv(i) = r%v
+            ml1(i) = 1.0_wp
+            ml2(i) = 1.0_wp
+          end do
+        end if
+        ! the new state and the direction's Love terms, all hexagons of the batch alike (no
+        ! running sum: it vectorises), one cohort's part of the batch at a time (consecutive
+        ! directions k = hk - ho); d(W' v s)/d en = W' (d(v s)/d en + g v s): the weight's
+        ! sensitivity
+        ia = 1
+        do while (ia <= nk)
+          ho = ((h + ia - 2)/n)*n
+          ib = min(nk, ho + n - h + 1)
+          do i = ia, ib
             hk = h + i - 1
+            k = hk - ho
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(hk) = bc(i)*fix
             sn(hk) = bsn(i)*fix
@@ -642,18 +657,19 @@ contains
             opn(hk) = breg(i) == REGIME_OPEN
             bw(i) = w(k)*x
           end do
-          ! the weight sums, in hexagon order
-          do i = 1, nk
-            wsum = wsum + bw(i)
-            if (breg(i) == REGIME_OPEN) then
-              fo = fo + bw(i)
-            else if (breg(i) /= REGIME_STICK) then
-              fs = fs + bw(i)
-            end if
-          end do
+          ia = ib + 1
         end do
-        kr = kb + 1
+        ! the weight sums, in hexagon order
+        do i = 1, nk
+          wsum = wsum + bw(i)
+          if (breg(i) == REGIME_OPEN) then
+            fo = fo + bw(i)
+          else if (breg(i) /= REGIME_STICK) then
+            fs = fs + bw(i)
+          end if
+        end do
       end do
+      kr = kb + 1
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
