@@ -912,8 +912,9 @@ contains
     type(hmod_params), intent(in) :: par         !! parameters
     real(wp), intent(in) :: e                  !! void ratio at the start of the increment (-)
     real(wp), intent(out) :: cb, sb            !! cos, sin of the birth angle
-    real(wp) :: lo, hi, a, y
+    real(wp) :: lo, hi, a, y, ca, sa, g, an
     integer :: it
+    logical :: newton
     if (par%alpha_birth > 0.0_wp) then
       cb = cos(par%alpha_birth)
       sb = sin(par%alpha_birth)
@@ -927,15 +928,33 @@ contains
     else if (sin(lo)*(1.0_wp + cos(lo)) >= y) then
       a = lo
     else
+      ! safeguarded Newton on g(a) = sin(a)(1 + cos(a)) - y, g' = cos(a) + cos(2 a) > 0 inside:
+      ! the bracket [lo, hi] kept, a Newton step where it stays inside, else bisection; done
+      ! after a Newton step below 1e-12 rad (quadratic convergence: the next would be below
+      ! the rounding) or when the bracket is a few ulp wide [choice: about 6 evaluations of
+      ! sin and cos instead of the 60 of a bisection, which was 8 % of a call's instructions;
+      ! the root moves by round-off]
+      a = 0.5_wp*(lo + hi)
       do it = 1, 60
-        a = 0.5_wp*(lo + hi)
-        if (sin(a)*(1.0_wp + cos(a)) < y) then
+        ca = cos(a)
+        sa = sin(a)
+        g = sa*(1.0_wp + ca) - y
+        if (g == 0.0_wp) exit
+        if (g < 0.0_wp) then
           lo = a
         else
           hi = a
         end if
+        an = a - g/(ca + ca*ca - sa*sa)
+        if (an > lo .and. an < hi) then
+          newton = abs(an - a) < 1.0e-12_wp
+          a = an
+          if (newton) exit
+        else
+          a = 0.5_wp*(lo + hi)
+          if (hi - lo <= 4.0_wp*spacing(hi)) exit
+        end if
       end do
-      a = 0.5_wp*(lo + hi)
     end if
     cb = cos(a)
     sb = sin(a)
