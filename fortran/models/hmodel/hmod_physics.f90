@@ -456,8 +456,8 @@ contains
     ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H where
     ! dilative, the births' weight
     real(wp) :: enk(par%ndir), etk(par%ndir), ek(par%ndir), gk(par%ndir)
-    ! per hexagon: n.deps.n and t.deps.t of its direction
-    real(wp) :: enh(par%ndir*par%ncoh), eth(par%ndir*par%ncoh)
+    ! n.deps.n and t.deps.t of a batch that crosses a cohort boundary
+    real(wp) :: ben(CHUNK), bet(CHUNK)
     real(wp) :: wb(par%ndir)
     ! per hexagon: its survival factor over the increment and d log(factor)/d en (loss_fractions)
     real(wp) :: fh(par%ndir*par%ncoh), gh(par%ndir*par%ncoh)
@@ -541,17 +541,11 @@ contains
     ! state (copied above) and add nothing.
     q1 = 0.0_wp; q2 = 0.0_wp; qv = 0.0_wp; q1e = 0.0_wp; q1t = 0.0_wp
     q2e = 0.0_wp; q2t = 0.0_wp; qve = 0.0_wp; qvt = 0.0_wp
-    ! the strains of every hexagon's direction, and the flags of the runs (vectorised), then one
-    ! pass over them
+    ! the flags of the runs (vectorised), then one pass over them
     nfill = 0
-    do coh = 1, nc
-      ho = (coh - 1)*n
-      do k = 1, n
-        enh(ho + k) = enk(k)
-        eth(ho + k) = etk(k)
-        fl(ho + k) = merge(1, 0, statev(iw + ho + k) > 0.0_wp)
-        nfill = nfill + fl(ho + k)
-      end do
+    do h = 1, nh
+      fl(h) = merge(1, 0, statev(iw + h) > 0.0_wp)
+      nfill = nfill + fl(h)
     end do
     fl(nh + 1) = 0
     kr = 1
@@ -570,13 +564,35 @@ contains
       end if
       do h = kr, kb, CHUNK
         nk = min(CHUNK, kb - h + 1)
+        ! the strains of the batch's directions: a slice of enk, etk, or (a batch that crosses
+        ! into the next cohort) gathered cohort by cohort
+        k0 = mod(h - 1, n) + 1
+        ia = 0
+        if (k0 + nk - 1 > n) then
+          k = k0
+          do while (ia < nk)
+            ib = min(nk - ia, n - k + 1)
+            ben(ia + 1:ia + ib) = enk(k:k + ib - 1)
+            bet(ia + 1:ia + ib) = etk(k:k + ib - 1)
+            ia = ia + ib
+            k = 1
+          end do
+        end if
         if (m == 1) then
-          call hex_solve_batch(hp, nk, enh(h:h + nk - 1), eth(h:h + nk - 1), &
-                               statev(il1 + h:il1 + h + nk - 1), &
-                               statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
-                               statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
-                               l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                               breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+          if (ia == 0) then
+            call hex_solve_batch(hp, nk, enk(k0:k0 + nk - 1), etk(k0:k0 + nk - 1), &
+                                 statev(il1 + h:il1 + h + nk - 1), &
+                                 statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
+                                 statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
+                                 l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+          else
+            call hex_solve_batch(hp, nk, ben, bet, statev(il1 + h:il1 + h + nk - 1), &
+                                 statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
+                                 statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
+                                 l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+          end if
           if (.not. ok) then
             do i = 1, nk
               if (breg(i) == -99) exit
