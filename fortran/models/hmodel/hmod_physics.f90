@@ -702,11 +702,20 @@ contains
         bw(k) = bw(k) + statev(iw + (coh - 1)*n + k)
       end do
     end do
+    ! (the contractive directions selected by a factor 1 or 0, in wb first, not by merge: with
+    ! the terms in a merge, or the factor in the same loop, the compiler keeps a branch, since
+    ! the products might trap, and the loop does not vectorise; the terms are finite, so the
+    ! factor 0 gives a zero as merge did, and the factor 1 comes first, so that the products
+    ! and their rounding are those of the merge form)
+    do k = 1, n
+      wb(k) = merge(1.0_wp, 0.0_wp, enk(k) > 0.0_wp)
+    end do
     do k = 1, n
       om = bw(k)
-      wb(k) = merge(om*(ek(k) - 1.0_wp), 0.0_wp, enk(k) > 0.0_wp)
+      x = wb(k)
+      wb(k) = x*(om*(ek(k) - 1.0_wp))
       qv(k) = qv(k) + wb(k)*vb
-      qve(k) = qve(k) + merge(om*par%lambda_h*ek(k)*vb, 0.0_wp, enk(k) > 0.0_wp)
+      qve(k) = qve(k) + x*om*par%lambda_h*ek(k)*vb
     end do
     do k = 1, n
       wbsum = wbsum + w(k)*wb(k)
