@@ -22,11 +22,16 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import sys
+from pathlib import Path
 
 import numpy as np
 
 import hmicro
 from hmicro import _testing
+
+sys.path.insert(0, str(Path(__file__).parent))
+from bench_kernel import sliding_path  # noqa: E402
 
 SIZES = (1, 16, 64, 256)
 
@@ -35,20 +40,9 @@ def hmodel_states(ndir: int, nstates: int = 32, axial: float = 0.01, steps: int 
     """The states (stress, statev) after the last `nstates` steps of bench_kernel.py's path,
     and the path's last step."""
     mat = hmicro.HModel.paper_table2(ndir=ndir)
-    p = hmicro.MaterialPoint(mat, p0=200e3)
-    d2 = 0.0
-    out = []
-    for _ in range(steps):
-        for _it in range(40):
-            deps = np.array([-axial/steps, d2, 0, 0])
-            s, dd, sv = p.trial(deps)
-            r = s[1] + 200e3
-            if abs(r) < 1e-10*200e3:
-                break
-            d2 -= r/dd[1, 1]
-        p.set_state(s, sv, p.strain + deps, dd)
-        out.append((p.stress.copy(), p.statev.copy()))
-    return mat, out[-nstates:], deps
+    out = [(p.stress.copy(), p.statev.copy(), deps)
+           for p, deps in sliding_path(mat, axial, steps)]
+    return mat, [(s, v) for s, v, _ in out[-nstates:]], out[-1][2]
 
 
 def microdir_states(ndir: int = 151, nstates: int = 16):

@@ -23,7 +23,9 @@ import hmicro
 from hmicro import _testing
 
 
-def sliding_state(mat, axial=0.01, steps=50):
+def sliding_path(mat, axial=0.01, steps=50):
+    """The drained biaxial path to `axial` in `steps` steps (sigma_22 held at -200 kPa by
+    Newton): yields the point and the step's increment after every step."""
     p = hmicro.MaterialPoint(mat, p0=200e3)
     d2 = 0.0
     for _ in range(steps):
@@ -35,7 +37,13 @@ def sliding_state(mat, axial=0.01, steps=50):
                 break
             d2 -= r/dd[1, 1]
         p.set_state(s, sv, p.strain + deps, dd)
-    return p, deps
+        yield p, deps
+
+
+def sliding_state(mat, axial=0.01, steps=50):
+    """The point at the end of sliding_path and its last increment."""
+    *_, last = sliding_path(mat, axial, steps)
+    return last
 
 
 def kernel_time(p, dstran, props, ncalls):
