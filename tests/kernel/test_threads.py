@@ -33,8 +33,9 @@ def threads_exe(tmp_path_factory):
 
 @pytest.mark.parametrize("material, ntens", [
     (hmicro.HModel.paper_table2(), 4),
+    (hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=1), 4),
     (hmicro.MicroDirectional.paper_table1(ndir=43), 6),
-], ids=["hmodel", "microdir"])
+], ids=["hmodel", "hmodel_renewal", "microdir"])
 def test_concurrent_threads_match_sequential_bit_for_bit(threads_exe, material, ntens):
     """8 threads x 4000 increments released together by a barrier, 3 times: every thread's
     final stress equals, bit for bit, that of the same path run alone. Shared mutable state in
@@ -48,13 +49,15 @@ def test_concurrent_threads_match_sequential_bit_for_bit(threads_exe, material, 
 
 
 # The largest direction count of each model, in threads with a 256 KiB stack (the kernel needs
-# far less, docs/hosts/c.md gives the measured figure; musl's default is 128 KiB), with a STATEV
+# less, docs/contract.md gives the measured figures, 172 KiB with renewal; musl's default is
+# 128 KiB), with a STATEV
 # two million entries longer than needed: the extra entries are left as they were (a marker the
 # harness checks) and cost no stack.
 @pytest.mark.parametrize("material, ntens", [
     (hmicro.HModel.paper_table2(ndir=720), 4),
+    (hmicro.HModel.paper_table2(ndir=720, lambda_h=10.0, alpha_birth=0.0, renew_rule=1), 4),
     (hmicro.MicroDirectional.paper_table1(ndir=295), 6),
-], ids=["hmodel_720", "microdir_295"])
+], ids=["hmodel_720", "hmodel_renewal_720", "microdir_295"])
 def test_small_stack_threads_at_the_largest_ndir(threads_exe, material, ntens):
     """8 threads with 256 KiB stacks, NSTATV = needed + 2,000,000: no crash, every thread's
     stress bit-identical to the sequential run, the extra STATEV entries untouched."""

@@ -340,6 +340,9 @@ contains
         msg = 'the hexagon solve failed at direction '//num(info(1))//' (theta = '// &
               num(info(2), 5)//' deg): increment refused, stress and state unchanged; '// &
               'cut the time step back'
+      else if (info(4) == 1.0_wp) then
+        msg = 'could not allocate the work arrays of the update with hexagon renewal: '// &
+              'increment refused, stress and state unchanged'
       else
         msg = 'the update gave a non-finite stress, tangent or state: increment refused, '// &
               'stress and state unchanged; cut the time step back'

@@ -18,6 +18,8 @@ module hmod_physics
   private
 
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
+  !> columns of the renewal update's work arrays: per direction, per hexagon (renew_core)
+  integer, parameter :: RW_NDIR = 18, RW_NHEX = 8
 
   public :: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_fabric, hmodel_substeps, &
             isotropic_ratio
@@ -446,25 +448,74 @@ contains
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
     real(wp), intent(out) :: info(4)         !! failing direction for the message
+    ! the per-direction and per-hexagon work arrays on the heap [choice: 3 NDIR hexagons of
+    ! them would need about 0.3 KiB of stack per direction, docs/contract.md]
+    real(wp), allocatable :: wk(:, :), wh(:, :)
+    logical, allocatable :: wl(:)
+    integer :: n, nh, ierr
+    n = par%ndir
+    nh = n*par%ncoh
+    allocate (wk(n, RW_NDIR), stat=ierr)
+    if (ierr == 0) allocate (wh(nh, RW_NHEX), stat=ierr)
+    if (ierr == 0) allocate (wl(nh), stat=ierr)
+    if (ierr /= 0) then
+      info = 0.0_wp
+      info(4) = 1.0_wp
+      sig = 0.0_wp
+      ddsdde = 0.0_wp
+      status = HM_ERR_NO_CONVERGENCE
+      return
+    end if
+    call renew_core(par, deps, statev, sig, ddsdde, status, info, wk(:, 1:3), wk(:, 4), &
+                    wh(:, 1), wh(:, 2), wh(:, 3), wh(:, 4), wh(:, 5), wh(:, 6), wl, &
+                    wk(:, 5), wk(:, 6), wk(:, 7), wk(:, 8), wk(:, 9), wh(:, 7), wh(:, 8), &
+                    wk(:, 10), wk(:, 11), wk(:, 12), wk(:, 13), wk(:, 14), wk(:, 15), &
+                    wk(:, 16), wk(:, 17), wk(:, 18))
+  end subroutine hmodel_update_renew
+
+  !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
+  !> code is that of automatic arrays).
+  pure subroutine renew_core(par, deps, statev, sig, ddsdde, status, info, pn, w, cn, sn, tn, &
+                             l1n, l2n, wn, opn, enk, etk, ek, gk, wb, fh, gh, q1, q2, qv, q1e, &
+                             q1t, q2e, q2t, qve, qvt)
+    type(hmod_params), intent(in) :: par       !! parameters
+    real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
+    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
+    real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
+    real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
+    integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
+    real(wp), intent(out) :: info(4)         !! failing direction for the message
+    ! work arrays (scratch: their values on entry are not used)
+    real(wp), intent(inout) :: pn(par%ndir, 3)       !! n (x) n per direction, Voigt (-)
+    real(wp), intent(inout) :: w(par%ndir)           !! direction weights (-)
+    ! the new state per hexagon: cos, sin of the angle, T1, l1, l2, weight; contact 1 open
+    real(wp), intent(inout) :: cn(par%ndir*par%ncoh)   !! cos(alpha) (-)
+    real(wp), intent(inout) :: sn(par%ndir*par%ncoh)   !! sin(alpha) (-)
+    real(wp), intent(inout) :: tn(par%ndir*par%ncoh)   !! T1 (force)
+    real(wp), intent(inout) :: l1n(par%ndir*par%ncoh)  !! l1 (length)
+    real(wp), intent(inout) :: l2n(par%ndir*par%ncoh)  !! l2 (length)
+    real(wp), intent(inout) :: wn(par%ndir*par%ncoh)   !! cohort weight (-)
+    logical, intent(inout) :: opn(par%ndir*par%ncoh)   !! open after the increment
+    ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H
+    ! where dilative, the births' weight
+    real(wp), intent(inout) :: enk(par%ndir)           !! n.deps.n (-)
+    real(wp), intent(inout) :: etk(par%ndir)           !! t.deps.t (-)
+    real(wp), intent(inout) :: ek(par%ndir)            !! exp(LAMBDA_H n.deps.n) (-)
+    real(wp), intent(inout) :: gk(par%ndir)            !! LAMBDA_H where dilative, else 0 (-)
+    real(wp), intent(inout) :: wb(par%ndir)            !! weight of the births (-)
+    ! per hexagon: its survival factor over the increment and d log(factor)/d en
+    real(wp), intent(inout) :: fh(par%ndir*par%ncoh)   !! survival factor (-)
+    real(wp), intent(inout) :: gh(par%ndir*par%ncoh)   !! d log(fh)/d en (-)
+    ! per direction: the Love terms of all its cohorts, weighted by W' (v s1, v s2, v and
+    ! their d/d(en, et))
+    real(wp), intent(inout) :: q1(par%ndir), q1e(par%ndir), q1t(par%ndir)  !! v s1 and d/d(en, et)
+    real(wp), intent(inout) :: q2(par%ndir), q2e(par%ndir), q2t(par%ndir)  !! v s2 and d/d(en, et)
+    real(wp), intent(inout) :: qv(par%ndir), qve(par%ndir), qvt(par%ndir)  !! v and d/d(en, et)
 
     type(hex_params) :: hp
     type(hex_result) :: r
-    real(wp) :: pn(par%ndir, 3), w(par%ndir)
-    real(wp) :: cn(par%ndir*par%ncoh), sn(par%ndir*par%ncoh), tn(par%ndir*par%ncoh)
-    real(wp) :: l1n(par%ndir*par%ncoh), l2n(par%ndir*par%ncoh), wn(par%ndir*par%ncoh)
-    logical :: opn(par%ndir*par%ncoh)
-    ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H where
-    ! dilative, the births' weight
-    real(wp) :: enk(par%ndir), etk(par%ndir), ek(par%ndir), gk(par%ndir)
     ! n.deps.n and t.deps.t of a batch that crosses a cohort boundary
     real(wp) :: ben(CHUNK), bet(CHUNK)
-    real(wp) :: wb(par%ndir)
-    ! per hexagon: its survival factor over the increment and d log(factor)/d en (loss_fractions)
-    real(wp) :: fh(par%ndir*par%ncoh), gh(par%ndir*par%ncoh)
-    ! per direction: the Love terms of all its cohorts, weighted by W' (v s1, v s2, v and
-    ! their d/d(en, et))
-    real(wp) :: q1(par%ndir), q2(par%ndir), qv(par%ndir), q1e(par%ndir), q1t(par%ndir)
-    real(wp) :: q2e(par%ndir), q2t(par%ndir), qve(par%ndir), qvt(par%ndir)
     real(wp) :: rm, tr, c, s, t, l1, l2, fix, g, x, wsum, wbsum, fs, fo
     real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bw(max(CHUNK, par%ndir))
@@ -806,7 +857,7 @@ contains
     statev(HS_FRAC_OPEN) = min(1.0_wp, fo/wsum)
     statev(HS_NSUB) = real(m, wp)
     status = HM_OK
-  end subroutine hmodel_update_renew
+  end subroutine renew_core
 
   !> Survival factor fh over the increment of every hexagon (direction k, cohort c: entry
   !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent. Contractive directions
