@@ -214,3 +214,12 @@ def test_python_update_batch_equals_single_updates():
     ro.flags.writeable = False
     with pytest.raises(ValueError, match="writeable"):
         api.update_batch(props, s_b, v_b, dstran.T, ro)                  # ddsdde read-only
+    # output arrays over each other's memory are refused by name, the arrays untouched
+    npt, nv = v_b.shape
+    big = np.zeros(4*npt + nv*npt)
+    big[:4*npt] = s_b.ravel()
+    before = big.copy()
+    with pytest.raises(ValueError, match="statev and stress share memory"):
+        api.update_batch(props, big[:4*npt].reshape(npt, 4),
+                         big[2*npt:2*npt + nv*npt].reshape(npt, nv), dstran.T)
+    assert np.array_equal(big, before)

@@ -206,6 +206,14 @@ def update_batch(props, stress: np.ndarray, statev: np.ndarray, dstrain, ddsdde=
               and ddsdde.flags.writeable):
         raise ValueError(f"ddsdde must be a writeable, C-contiguous float64 array of shape "
                          f"({npt}, {ntens}, {ntens})")
+    # (stress, statev, ddsdde are written in place: one array over another's memory would
+    # have the kernel read what it has just written)
+    outs = {"stress": stress, "statev": statev, "ddsdde": ddsdde}
+    for i, (a, x) in enumerate(outs.items()):
+        for b, y in list(outs.items())[:i]:
+            if np.may_share_memory(x, y):
+                raise ValueError(f"update_batch: {a} and {b} share memory; give separate "
+                                 "arrays")
     status = np.zeros(npt, dtype=np.int32)
     if npt > 0:
         _kernel.hm_update_batch(stress.T, statev.T, ddsdde.T, de.T,
