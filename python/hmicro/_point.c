@@ -439,6 +439,14 @@ static PyObject *Point_trial_into(PointObject *self, PyObject *const *args, Py_s
                         "start state nor with each other");
         return NULL;
     }
+    /* the kernel writes the point's info and reads its PROPS during the call */
+    if (overlap(s, n, self->info, 4) || overlap(v, nv, self->info, 4) ||
+        overlap(dd, n*n, self->info, 4) || overlap(s, n, self->props, self->nprops) ||
+        overlap(v, nv, self->props, self->nprops) || overlap(dd, n*n, self->props, self->nprops)) {
+        PyErr_SetString(PyExc_ValueError, "the out arrays must not share memory with the "
+                        "point's info or props");
+        return NULL;
+    }
     int status = call_kernel(self, s0, v0, d, s, v, dd, &self->trial_nsub);
     return PyLong_FromLong(status);
 }

@@ -231,6 +231,10 @@ def test_out_arrays_sharing_memory_are_refused(mat):
         with pytest.raises(ValueError, match="out must"):
             pt.trial(D, out=out)
     assert np.array_equal(pt.statev, before)
+    # nor may an out array be the point's own info (which the kernel writes in the same call)
+    c = pt._c
+    with pytest.raises(ValueError, match="info or props"):
+        c.trial_into(pt.stress, pt.statev, D, c.info, dd, np.empty(n))
 
 
 def test_copies_and_pickles_have_their_own_entry(mat):
