@@ -326,20 +326,8 @@ static PyObject *Point_update_from(PointObject *self, PyObject *const *args, Py_
     if (get_dstrain(args[3], self->ntens, d) < 0)
         return NULL;
     size_t n = (size_t)self->ntens, nn = n*n;
-    /* memmove: a given array may be a view of this point's own memory */
-    memmove(self->stress, src[0], sizeof(double)*n);
-    memmove(self->statev, src[1], sizeof(double)*(size_t)self->nstatv);
-    memmove(self->strain, src[2], sizeof(double)*n);
-    self->trial_ok = 0;
-    int nsub = 0;
-    int status = call_kernel(self, self->stress, self->statev, d, self->stress, self->statev,
-                             self->tddsdde, &nsub);
-    if (status != 0)
-        return Py_BuildValue("(iOOi)", status, Py_None, Py_None, 0);
-    memcpy(self->ddsdde, self->tddsdde, sizeof(double)*nn);
-    for (size_t i = 0; i < n; i++)
-        self->strain[i] = self->strain[i] + d[i];
-    self->nsub = nsub;
+    /* the results are allocated before anything changes: a MemoryError leaves the point as
+     * it was (not updated with no way to read the update) */
     npy_intp dims[2] = {(npy_intp)n, (npy_intp)n};
     PyObject *sc = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
     PyObject *dc = PyArray_New(&PyArray_Type, 2, dims, NPY_DOUBLE, NULL, NULL, 0,
@@ -351,6 +339,24 @@ static PyObject *Point_update_from(PointObject *self, PyObject *const *args, Py_
         Py_XDECREF(res);
         return NULL;
     }
+    /* memmove: a given array may be a view of this point's own memory */
+    memmove(self->stress, src[0], sizeof(double)*n);
+    memmove(self->statev, src[1], sizeof(double)*(size_t)self->nstatv);
+    memmove(self->strain, src[2], sizeof(double)*n);
+    self->trial_ok = 0;
+    int nsub = 0;
+    int status = call_kernel(self, self->stress, self->statev, d, self->stress, self->statev,
+                             self->tddsdde, &nsub);
+    if (status != 0) {
+        Py_DECREF(sc);
+        Py_DECREF(dc);
+        Py_DECREF(res);
+        return Py_BuildValue("(iOOi)", status, Py_None, Py_None, 0);
+    }
+    memcpy(self->ddsdde, self->tddsdde, sizeof(double)*nn);
+    for (size_t i = 0; i < n; i++)
+        self->strain[i] = self->strain[i] + d[i];
+    self->nsub = nsub;
     memcpy(PyArray_DATA((PyArrayObject *)sc), self->stress, sizeof(double)*n);
     memcpy(PyArray_DATA((PyArrayObject *)dc), self->ddsdde, sizeof(double)*nn);
     PyTuple_SET_ITEM(res, 0, PyLong_FromLong(0));
