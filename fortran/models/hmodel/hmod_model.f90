@@ -233,7 +233,7 @@ contains
       if (present(pn)) then
         call hmodel_update_dirs(par, pn, w, d2, statev(1:need), sig2, dd2, status, info)
       else
-        call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info)
+        call hmodel_update(par, d2, statev(1:need), sig2, dd2, status, info, sig([1, 2, 4]))
       end if
     end if
     if (status /= HM_OK) then
@@ -276,7 +276,7 @@ contains
     call hmodel_init(par, sig0, st, s0, status, info)
     sig2 = s0
     if (status /= HM_OK) return
-    call hmodel_update(par, d2, st, sig2, dd2, status, info)
+    call hmodel_update(par, d2, st, sig2, dd2, status, info, s0)
     if (status /= HM_OK) return
     sig_start = [s0(1), s0(2), 0.5_wp*(s0(1) + s0(2)), s0(3), 0.0_wp, 0.0_wp]
     statev = st

@@ -5,7 +5,7 @@ module hmod_physics
   use hm_kinds, only: wp, pi, finite
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
-  use hmod_props, only: hmod_params, HMOD_ID, RENEW_PACKING, RENEW_LOSS_OPEN
+  use hmod_props, only: hmod_params, HMOD_ID, RENEW_PACKING, RENEW_LOSS_OPEN, RENEW_LOADED
   use hm_checks, only: S_INIT, S_MODEL, S_NDIR
   use hmod_state, only: HS_VOID, HS_FRAC_SLIDE, HS_FRAC_OPEN, HS_NSUB, &
                       HB_COSA, HB_SINA, HB_T1, HB_L1, HB_L2, HB_W, hmod_block_start
@@ -178,7 +178,7 @@ contains
   !> sigma = sum_k w_k (v s1 n n + v s2 t t)_k / sum_k w_k v_k.
   !> On failure (a hexagon solve that fails, or a non-finite result) statev is left untouched:
   !> the new state is written only at the very end.
-  pure subroutine hmodel_update(par, deps, statev, sig, ddsdde, status, info)
+  pure subroutine hmodel_update(par, deps, statev, sig, ddsdde, status, info, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
@@ -186,10 +186,13 @@ contains
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
     real(wp), intent(out) :: info(4)         !! failing direction for the message
+    !> stress at the start of the increment (11, 22, 12), compression > 0: read by the loaded
+    !> births only (RENEW_LOADED)
+    real(wp), intent(in) :: sig_old(3)
     real(wp) :: pn(par%ndir, 3), w(par%ndir)
 
     if (par%ncoh > 1) then
-      call hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
+      call hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info, sig_old)
       return
     end if
     call circle_directions(par%ndir, pn, w)
@@ -440,7 +443,7 @@ contains
   !> state by merge_birth (after the stress: the stress and tangent returned are those of the
   !> unmerged population [choice: the merge moves the Love sum by O(increment), see
   !> docs/critical_state.md#cohorts]).
-  pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
+  pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
@@ -448,6 +451,7 @@ contains
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
     real(wp), intent(out) :: info(4)         !! failing direction for the message
+    real(wp), intent(in) :: sig_old(3)       !! stress at the start of the increment
     ! the per-direction and per-hexagon work arrays on the heap [choice: 3 NDIR hexagons of
     ! them would need about 0.3 KiB of stack per direction, docs/contract.md]
     real(wp), allocatable :: wk(:, :), wh(:, :)
@@ -470,14 +474,14 @@ contains
                     wh(:, 1), wh(:, 2), wh(:, 3), wh(:, 4), wh(:, 5), wh(:, 6), wl, &
                     wk(:, 5), wk(:, 6), wk(:, 7), wk(:, 8), wk(:, 9), wh(:, 7), wh(:, 8), &
                     wk(:, 10), wk(:, 11), wk(:, 12), wk(:, 13), wk(:, 14), wk(:, 15), &
-                    wk(:, 16), wk(:, 17), wk(:, 18))
+                    wk(:, 16), wk(:, 17), wk(:, 18), sig_old)
   end subroutine hmodel_update_renew
 
   !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
   !> code is that of automatic arrays).
   pure subroutine renew_core(par, deps, statev, sig, ddsdde, status, info, pn, w, cn, sn, tn, &
                              l1n, l2n, wn, opn, enk, etk, ek, gk, wb, fh, gh, q1, q2, qv, q1e, &
-                             q1t, q2e, q2t, qve, qvt)
+                             q1t, q2e, q2t, qve, qvt, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
@@ -511,6 +515,10 @@ contains
     real(wp), intent(inout) :: q1(par%ndir), q1e(par%ndir), q1t(par%ndir)  !! v s1 and d/d(en, et)
     real(wp), intent(inout) :: q2(par%ndir), q2e(par%ndir), q2t(par%ndir)  !! v s2 and d/d(en, et)
     real(wp), intent(inout) :: qv(par%ndir), qve(par%ndir), qvt(par%ndir)  !! v and d/d(en, et)
+    real(wp), intent(in) :: sig_old(3)       !! stress at the start of the increment
+    ! the loaded births (RENEW_LOADED): mean stress, T1, l1, l2, v of the birth
+    real(wp) :: pb, tbl, l1bl, l2bl, vbl, tb, vpb
+    logical :: loaded
 
     type(hex_params) :: hp
     type(hex_result) :: r
@@ -579,6 +587,12 @@ contains
       eb = closed_void_ratio(par, statev, w)
     end if
     call birth_angle(par, eb, cb, sb)
+    ! with RENEW_LOADED the births carry the mean stress of the start of the increment (its
+    ! angle replaces cb, sb; where loaded_birth finds none, the births just touch)
+    loaded = .false.
+    pb = 0.5_wp*(sig_old(1) + sig_old(2))
+    if (iand(par%renew_rule, RENEW_LOADED) /= 0) &
+      call loaded_birth(par, hp, pb, eb, cb, sb, tbl, l1bl, l2bl, vbl, loaded)
 
     ! The hexagons with weight, solved in place (no packing) on the runs of consecutive
     ! hexagons with weight in the state's order (cohort by cohort, direction by direction): a
@@ -743,6 +757,13 @@ contains
     ! volume vb, no force; d(wb vb)/d en = Omega lambda exp(lambda en) vb
     call birth_hexagon(par, cb, sb, l1b, l2b)
     vb = 0.5_wp*hp%h*l2b*(l1b + par%d0)
+    tb = 0.0_wp
+    if (loaded) then
+      tb = tbl
+      l1b = l1bl
+      l2b = l2bl
+      vb = vbl
+    end if
     wbsum = 0.0_wp
     ! (Omega cohort by cohort, so that the loops vectorise; bw holds it)
     do k = 1, n
@@ -761,13 +782,32 @@ contains
     do k = 1, n
       wb(k) = merge(1.0_wp, 0.0_wp, enk(k) > 0.0_wp)
     end do
-    do k = 1, n
-      om = bw(k)
-      x = wb(k)
-      wb(k) = x*(om*(ek(k) - 1.0_wp))
-      qv(k) = qv(k) + wb(k)*vb
-      qve(k) = qve(k) + x*om*par%lambda_h*ek(k)*vb
-    end do
+    if (.not. loaded) then
+      do k = 1, n
+        om = bw(k)
+        x = wb(k)
+        wb(k) = x*(om*(ek(k) - 1.0_wp))
+        qv(k) = qv(k) + wb(k)*vb
+        qve(k) = qve(k) + x*om*par%lambda_h*ek(k)*vb
+      end do
+    else
+      ! loaded births: their Love terms v s1 = v s2 = v p and v, with the weight; their state
+      ! is a function of the start of the increment (p, e), so only the weight depends on
+      ! deps: d(wb v p)/d en = Omega lambda exp(lambda en) v p
+      vpb = vb*pb
+      do k = 1, n
+        om = bw(k)
+        x = wb(k)
+        wb(k) = x*(om*(ek(k) - 1.0_wp))
+        g = x*om*par%lambda_h*ek(k)
+        q1(k) = q1(k) + wb(k)*vpb
+        q2(k) = q2(k) + wb(k)*vpb
+        qv(k) = qv(k) + wb(k)*vb
+        q1e(k) = q1e(k) + g*vpb
+        q2e(k) = q2e(k) + g*vpb
+        qve(k) = qve(k) + g*vb
+      end do
+    end if
     do k = 1, n
       wbsum = wbsum + w(k)*wb(k)
     end do
@@ -814,8 +854,8 @@ contains
 
     ! the births enter the stored state
     do k = 1, n
-      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, opn, cn, sn, tn, &
-                                           l1n, l2n, wn)
+      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, tb, l1b, l2b, opn, cn, sn, &
+                                           tn, l1n, l2n, wn)
     end do
 
     ! (the six blocks summed hexagon by hexagon first, into fh, no longer needed; then four
@@ -1036,6 +1076,62 @@ contains
     sb = sin(a)
   end subroutine birth_angle
 
+  !> The birth of RENEW_LOADED (docs/critical_state.md#rules-tried-against-it) [choice: a new
+  !> hexagon forms in equilibrium with the stress the packing carries, as hmodel_init builds
+  !> the initial hexagons in equilibrium with the initial stress, instead of just touching
+  !> with no force]: hex_init under the isotropic mean stress p of the start of the increment
+  !> (s1 = s2 = p), at the angle at which this LOADED hexagon has the packing's void ratio e,
+  !> 0.5 l2 (l1 + d2) = 2 pi rg^2 (1 + e) [choice: the packing rule's argument with the
+  !> overlaps the packing has; at the start (isotropic p0, e = e0) the birth is the initial
+  !> hexagon itself: alpha_0, its overlaps and T1]. Newton steps from the just-touching angle
+  !> (cb, sb on entry, birth_angle) with the just-touching derivative 2 d0^2 (cos a + cos 2a)
+  !> (the loaded area differs from it by O(p/kn)), kept in [20, 60] deg as birth_angle; done
+  !> when a step is below 1e-12 rad. `ok` is false (and cb, sb are left as they came: the
+  !> births just touch, as with RENEW_PACKING alone) if p <= 0, if hex_init finds the forces
+  !> inadmissible (an angle below the isotropic range of hmod_model:admissible_alpha0_range)
+  !> or the overlaps do not settle, or if 40 steps do not converge.
+  pure subroutine loaded_birth(par, hp, p, e, cb, sb, tb, l1b, l2b, vb, ok)
+    type(hmod_params), intent(in) :: par   !! parameters
+    type(hex_params), intent(in) :: hp     !! contact constants
+    real(wp), intent(in) :: p              !! mean stress at the start of the increment, compr. > 0
+    real(wp), intent(in) :: e              !! the packing's void ratio (-)
+    real(wp), intent(inout) :: cb, sb      !! cos, sin of the birth angle: just touching in, loaded out
+    real(wp), intent(out) :: tb            !! T1 of the birth (force)
+    real(wp), intent(out) :: l1b, l2b      !! its length and width (length)
+    real(wp), intent(out) :: vb            !! its volume v = h l2 (l1 + d2)/2 (length^3)
+    logical, intent(out) :: ok             !! a loaded birth was found
+    real(wp) :: a, an, c, s, d1, d2, ar, atar, ratio
+    integer :: it
+    tb = 0.0_wp
+    l1b = 0.0_wp
+    l2b = 0.0_wp
+    vb = 0.0_wp
+    ok = .false.
+    if (.not. p > 0.0_wp) return
+    atar = 2.0_wp*pi*par%rg**2*(1.0_wp + e)
+    a = atan2(sb, cb)
+    do it = 1, 40
+      c = cos(a)
+      s = sin(a)
+      call hex_init(hp, c, s, p, p, tb, l1b, l2b, ok, ratio)
+      if (.not. ok) return
+      d1 = 0.5_wp*l2b/s
+      d2 = l1b - 2.0_wp*d1*c
+      ar = 0.5_wp*l2b*(l1b + d2)
+      an = a + (atar - ar)/(2.0_wp*par%d0**2*(c + c*c - s*s))
+      an = min(max(an, pi/9.0_wp), pi/3.0_wp)
+      if (abs(an - a) < 1.0e-12_wp) exit
+      if (it == 40) then
+        ok = .false.
+        return
+      end if
+      a = an
+    end do
+    cb = c
+    sb = s
+    vb = 0.5_wp*hp%h*l2b*(l1b + d2)
+  end subroutine loaded_birth
+
   !> The births of weight wb along direction k enter the stored state. Three cohorts per
   !> direction [choice, docs/critical_state.md#cohorts]: 1 the initial population, 2 the renewed
   !> hexagons that carry force, 3 the renewed hexagons that have opened (carry nothing). The
@@ -1049,14 +1145,16 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  pure subroutine merge_birth(par, k, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
+  pure subroutine merge_birth(par, k, wb, cb, sb, tb, l1b, l2b, opn, cn, sn, tn, l1n, l2n, wn)
     type(hmod_params), intent(in) :: par     !! parameters
     integer, intent(in) :: k               !! direction
     real(wp), intent(in) :: wb             !! weight of the births (-)
     real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
+    real(wp), intent(in) :: tb             !! T1 of the births (force)
+    real(wp), intent(in) :: l1b, l2b       !! length and width of the births (length)
     logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
     real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
-    real(wp) :: l1b, l2b, x(6)
+    real(wp) :: x(6)
     integer :: h2, h3
     h2 = par%ndir + k
     h3 = 2*par%ndir + k
@@ -1073,8 +1171,7 @@ contains
         l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
       end if
     end if
-    call birth_hexagon(par, cb, sb, l1b, l2b)
-    call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
+    call merge_hex(wb, cb, sb, tb, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
                    l2n(h2))
   end subroutine merge_birth
 

@@ -15,15 +15,17 @@
 !> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !> | 11    | LAMBDA_H| -              | hexagon renewal rate (0: off, the paper model)       | [0, 1000]        |
 !> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: from void ratio)   | 0, (0, 90)       |
-!> | 13    | RENEW_RULE | -           | renewal rule: 0 as below, +1 packing, +2 open losses | 0, 1, 2, 3       |
+!> | 13    | RENEW_RULE | -           | renewal rule: 0 as below, +1 packing, +2 open losses, +4 loaded births | 0, 1, 2, 3, 5, 7 |
 !>
 !> PROPS 11 to 13 are optional [choice: decks written for the paper model keep working]: a
 !> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md), one of 12
 !> as RENEW_RULE = 0. RENEW_RULE (docs/critical_state.md#birth-rules-tried) is the sum of
 !> RENEW_PACKING = 1 (births at the opening angle of a just-touching hexagon at the packing's
 !> void ratio, which STATEV 4 then tracks; needs ALPHA_BIRTH = 0) and RENEW_LOSS_OPEN = 2 (in
-!> dilative directions the open hexagons are lost first); 0 is the first rule (ALPHA_BIRTH,
-!> losses in proportion). It needs LAMBDA_H > 0.
+!> dilative directions the open hexagons are lost first) and RENEW_LOADED = 4 (with
+!> RENEW_PACKING only: the births carry the mean stress of the start of the increment instead
+!> of just touching, hmod_physics:loaded_birth); 0 is the first rule (ALPHA_BIRTH, losses in
+!> proportion). It needs LAMBDA_H > 0.
 !>
 !> Angles are given in degrees at the boundary and converted to radians here, once.
 module hmod_props
@@ -43,6 +45,8 @@ module hmod_props
   integer, parameter, public :: HMOD_NPROPS = 13    !! PROPS entries the H-model reads
   !> bits of RENEW_RULE: births from the packing's void ratio; losses from the open hexagons first
   integer, parameter, public :: RENEW_PACKING = 1, RENEW_LOSS_OPEN = 2
+  !> bit of RENEW_RULE: the births carry the mean stress (hmod_physics:loaded_birth)
+  integer, parameter, public :: RENEW_LOADED = 4
   !> PROPS entries the H-model needs: the renewal entries 11-13 may be left out (LAMBDA_H = 0)
   integer, parameter, public :: HMOD_NPROPS_MIN = 10
   !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
@@ -71,7 +75,7 @@ module hmod_props
        'largest accepted strain increment (larger: cutback): 0 (0.05) or 1e-6 to 1', &
        'renewal rate: d omega/omega = LAMBDA_H deps_nn; 0 (off, the paper model) to 1000', &
        'opening angle of new hexagons, in (0, 90); 0: from the load-bearing void ratio', &
-       'renewal rule: 0; +1 births at packing void ratio; +2 open hexagons lost first']
+       'renewal rule: 0; +1 packing void ratio; +2 open lost first; +4 (with 1) loaded']
 
   !> Validated parameters of the H-model, in the kernel's units (radians, friction coefficient).
   type, public :: hmod_params
@@ -146,7 +150,8 @@ contains
     bad = HP_LAMBDA_H;    if (.not. (lam >= 0.0_wp .and. lam <= LAMBDA_MAX)) return
     bad = HP_ALPHA_BIRTH; if (.not. (ab >= 0.0_wp .and. ab < 90.0_wp)) return
     bad = HP_RENEW_RULE
-    if (.not. (rr == 0.0_wp .or. rr == 1.0_wp .or. rr == 2.0_wp .or. rr == 3.0_wp)) return
+    if (.not. (rr == 0.0_wp .or. rr == 1.0_wp .or. rr == 2.0_wp .or. rr == 3.0_wp .or. &
+               rr == 5.0_wp .or. rr == 7.0_wp)) return
     if (rr /= 0.0_wp .and. lam == 0.0_wp) return
     if (iand(nint(rr), RENEW_PACKING) /= 0 .and. ab /= 0.0_wp) return
     bad = 0
@@ -195,7 +200,7 @@ contains
     case (HP_ALPHA_BIRTH)
       txt = 'must be 0 (births from the void ratio of the hexagons carrying force) or in (0, 90) deg'
     case (HP_RENEW_RULE)
-      txt = 'must be 0, 1, 2 or 3 (1 and 3 need ALPHA_BIRTH = 0; 1-3 need LAMBDA_H > 0)'
+      txt = 'must be 0, 1, 2, 3, 5 or 7 (1, 3, 5, 7 need ALPHA_BIRTH = 0; all but 0 need LAMBDA_H > 0)'
     case default
       txt = 'must be finite'
     end select
