@@ -16,9 +16,10 @@ Each figure is the minimum over interleaved repetitions (paper, renewal, paper, 
 spread of the per-repetition ratios is printed beside it. Needs the test build. Not a test:
 prints figures only.
 The renewal rule: births at 51 deg (RENEW_RULE 0, the default here) or, with --rule 1, births
-at the packing's void ratio (RENEW_RULE 1, ALPHA_BIRTH 0: the best rule of the docs).
+at the packing's void ratio (RENEW_RULE 1, ALPHA_BIRTH 0), with --rule 5 the same with the
+births loaded under the mean stress (RENEW_RULE 5).
 Usage: python benchmarks/bench_renewal.py [--reps N] [--calls N] [--stretch N] [--scale X]
-       [--rule 0|1]
+       [--rule 0|1|5]
 """
 import argparse
 import os
@@ -56,8 +57,9 @@ def main():
                     help="calls per stretch along the path (10: 1 %% of axial strain)")
     ap.add_argument("--scale", type=float, default=1.0,
                     help="the increment times this factor (1: 1e-3 axial)")
-    ap.add_argument("--rule", type=int, default=0, choices=(0, 1),
-                    help="RENEW_RULE: 0 births at 51 deg, 1 at the packing's void ratio")
+    ap.add_argument("--rule", type=int, default=0, choices=(0, 1, 5),
+                    help="RENEW_RULE: 0 births at 51 deg, 1 at the packing's void ratio, "
+                         "5 the same loaded under the mean stress")
     args = ap.parse_args()
     ab = 51.0 if args.rule == 0 else 0.0
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")

@@ -13,10 +13,11 @@ through sub-increments (DE_SUB = 2e-5: the scalar hexagon solve), cyclic shear, 
 extension, an anisotropic initial stress and NTENS = 6.
 With --md, the microdirectional model's paths instead (paths_md). With --renew, the same H-model
 paths with hexagon renewal on (LAMBDA_H = 10, ALPHA_BIRTH = 51, docs/critical_state.md), plus
-three with births from a void ratio (ALPHA_BIRTH = 0: RENEW_RULE 0, 1 and 3); cmp then also
+four with births from a void ratio (ALPHA_BIRTH = 0: RENEW_RULE 0, 1, 3 and 5); cmp then also
 prints, per path, the
 largest difference relative to the largest magnitude of its column (stress, STATEV entry,
-DDSDDE entry), for changes that are meant to move results by round-off only.
+DDSDDE entry), for changes that are meant to move results by round-off only. A path that
+the reference file does not hold (saved before it was added) is listed and not compared.
 """
 import sys
 
@@ -76,6 +77,8 @@ def paths(renew=False):
             hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=1), -1e-3, 100)
         extra["drained_comp_packing_open_loss"] = drained(
             hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=3), -1e-3, 100)
+        extra["drained_comp_packing_loaded"] = drained(
+            hmicro.HModel.paper_table2(lambda_h=10.0, alpha_birth=0.0, renew_rule=5), -1e-3, 100)
     return extra | {
         "drained_comp": drained(t2, -1e-4, 400),
         "drained_ext": drained(t2, 1e-4, 300),
@@ -165,6 +168,10 @@ def main(argv):
     ref = np.load(fn)
     same_all = True
     for k, v in r.items():
+        if k not in ref:
+            # a path added after the reference was saved (e.g. a new RENEW_RULE)
+            print(f"{k:18s} {v.shape} not in {fn}: not compared")
+            continue
         a = ref[k]
         same = a.shape == v.shape and np.array_equal(a.view(np.uint64), v.view(np.uint64))
         same_all &= same

@@ -92,7 +92,8 @@ def test_tangent_with_renewal_through_sub_increments():
     assert point.nsub > 1
 
 
-@pytest.mark.parametrize("kw", [{}, dict(alpha_birth=0.0, renew_rule=1), dict(renew_rule=2)])
+@pytest.mark.parametrize("kw", [{}, dict(alpha_birth=0.0, renew_rule=1), dict(renew_rule=2),
+                                dict(alpha_birth=0.0, renew_rule=5)])
 def test_rotation_by_a_grid_angle_is_exact(kw):
     """Rotating the frame by k pi/ndir permutes the hexagons and their cohorts: the stress is
     the rotated stress to round-off (every RENEW_RULE)."""
@@ -255,11 +256,13 @@ def test_renew_rule_props():
 
 @pytest.mark.parametrize("value, alpha_birth, lam", [
     (4.0, 0.0, 10.0), (1.5, 0.0, 10.0), (-1.0, 0.0, 10.0), (np.nan, 0.0, 10.0),
-    (1.0, 51.0, 10.0), (3.0, 51.0, 10.0), (2.0, 51.0, 0.0)])
+    (1.0, 51.0, 10.0), (3.0, 51.0, 10.0), (2.0, 51.0, 0.0),
+    (6.0, 0.0, 10.0), (5.0, 51.0, 10.0), (7.0, 0.0, 0.0), (8.0, 0.0, 10.0)])
 def test_bad_renew_rule_is_refused(value, alpha_birth, lam):
-    """RENEW_RULE outside {0, 1, 2, 3}, a packing rule (1, 3) with ALPHA_BIRTH > 0, or a rule
-    without renewal (LAMBDA_H = 0) is refused naming RENEW_RULE and its range; STRESS and
-    STATEV are left as they came."""
+    """RENEW_RULE outside {0, 1, 2, 3, 5, 7} (the loaded births, 4, only with the packing
+    rule), a packing rule (1, 3, 5, 7) with ALPHA_BIRTH > 0, or a rule without renewal
+    (LAMBDA_H = 0) is refused naming RENEW_RULE and its range; STRESS and STATEV are left as
+    they came."""
     props = renewal(alpha_birth=0.0, renew_rule=1).props.copy()
     props[10], props[11], props[12] = lam, alpha_birth, value
     stress = np.array([-2e5, -2e5, -2e5, 0.0])
@@ -285,7 +288,7 @@ def test_packing_void_ratio_is_kinematic():
     assert e0 == pytest.approx(0.4989, abs=1e-4)
 
 
-@pytest.mark.parametrize("rule", [1, 2, 3])
+@pytest.mark.parametrize("rule", [1, 2, 3, 5, 7])
 def test_tangent_with_renew_rule(rule):
     """DDSDDE equals a central finite difference of the update (h = 1e-8, 1e-6 relative) with
     each RENEW_RULE, on a reversed path where the loss rule 2 acts (renewed directions now
@@ -347,12 +350,13 @@ def test_loss_rule_acts_only_where_open_and_closed_meet():
     assert np.max(np.abs(x.stress - y.stress)) > 1e-3*np.max(np.abs(x.stress))
 
 
-@pytest.mark.parametrize("rule", [1, 2])
+@pytest.mark.parametrize("rule", [1, 2, 5])
 def test_increment_size_with_renew_rule(rule):
     """Along a 4 % path (and a reversal for rule 2) increments of 1e-3 and 1e-4 give
-    stresses within 2 % (the birth angle and the loss fractions come from the state at the
-    start of the increment: first order in the increment, like the merge)."""
-    mat = renewal(alpha_birth=0.0 if rule == 1 else 51.0, renew_rule=rule)
+    stresses within 2 % (the birth angle, the loss fractions and the loaded births' stress
+    come from the state at the start of the increment: first order in the increment, like
+    the merge)."""
+    mat = renewal(alpha_birth=0.0 if rule & 1 else 51.0, renew_rule=rule)
     path = [np.array([-1e-3, 1.1e-3, 0, 1e-4])]*40 + [np.array([5e-4, -5e-4, 0, 0])]*8
     a = hmicro.MaterialPoint(mat, p0=200e3)
     b = hmicro.MaterialPoint(mat, p0=200e3)
@@ -386,3 +390,112 @@ def test_packing_rule_forgets_the_initial_density():
     assert abs(pack[1][0] - pack[0][0]) < 3e-3
     assert all(abs(dv) < 1e-2 for _, dv, _ in pack)
     assert abs(pack[1][2] - pack[0][2]) < 0.03
+
+
+# --- RENEW_RULE 5 (and 7): the births carry the mean stress of the start of the increment
+# (docs/critical_state.md#rules-tried-against-it)
+
+def _hexagons(mat, statev, cohort):
+    """Angle (rad), T1, l1, l2, weight and, from Eqs 15-16 and 22-23, the principal stresses
+    s1, s2 and the area of every hexagon of one cohort."""
+    n = mat.ndir
+    names = mat.statev_names
+    blk = lambda b: statev[names.index(f"{b}_{cohort}_001"):][:n]
+    c, s, t, l1, l2, w = (blk(b) for b in ("COSA", "SINA", "T1", "L1", "L2", "W"))
+    d1 = 0.5*l2/s
+    d2 = l1 - 2.0*d1*c
+    n1 = mat.kn*np.maximum(0.0, 2*mat.rg - d1)
+    n2 = mat.kn*np.maximum(0.0, 2*mat.rg - d2)
+    v = 0.5*(2*mat.rg)*l2*(l1 + d2)
+    return dict(alpha=np.arctan2(s, c), t1=t, l1=l1, l2=l2, w=w, s1=2.0*n2*l1/v,
+                s2=2.0*(n1*s - t*c)*l2/v, area=0.5*l2*(l1 + d2))
+
+
+def test_loaded_births_at_the_start_are_the_initial_hexagons():
+    """From an isotropic 200 kPa the first births (RENEW_RULE 5) are the initial hexagons
+    themselves: alpha_0, their T1 and their overlaps (hmodel_init builds them in equilibrium
+    with p0 and the packing's void ratio is theirs); births that just touch (RENEW_RULE 1) have
+    T1 = 0 and another angle."""
+    d = np.array([-1e-4, 0.0, 0.0, 0.0])
+    p = hmicro.MaterialPoint(renewal(alpha_birth=0.0, renew_rule=5), p0=200e3)
+    p.update(np.zeros(4))                         # the initial state, no births
+    h1 = _hexagons(p.material, p.statev, 1)
+    p.update(d)
+    b = _hexagons(p.material, p.statev, 2)
+    born = b["w"] > 0
+    assert 5 <= np.count_nonzero(born) < p.material.ndir
+    np.testing.assert_allclose(b["alpha"][born], p.material.alpha0*np.pi/180, rtol=0, atol=1e-11)
+    for key in ("t1", "l1", "l2"):
+        np.testing.assert_allclose(b[key][born], h1[key][0], rtol=1e-9)
+    assert np.all(h1["t1"] < -0.1)                # T1 of the isotropic state (about -0.25 N)
+    q = hmicro.MaterialPoint(renewal(alpha_birth=0.0, renew_rule=1), p0=200e3)
+    q.update(d)
+    j = _hexagons(q.material, q.statev, 2)
+    assert np.all(j["t1"][born] == 0.0)
+    assert np.all(np.abs(j["alpha"][born] - b["alpha"][born]) > 1e-4)
+
+
+def test_loaded_births_carry_the_mean_stress():
+    """From an anisotropic initial stress (250 / 200 kPa, p = 225 kPa; alpha_0 = 50 deg, where
+    it is admissible) the initial hexagons
+    carry the deviator (s1 != s2) while the first births carry the mean stress of the start
+    of the increment, s1 = s2 = p (Eqs 22-23 from their stored overlaps and T1), at the
+    packing's void ratio (their area is 2 pi rg^2 (1 + e), e of the start); and the stress
+    returned includes them: above that of births that just touch (RENEW_RULE 1)."""
+    stress0 = np.array([-250e3, -200e3, -225e3, 0.0])
+    d = np.array([-1e-4, 2e-5, 0.0, 0.0])
+    out = {}
+    for rule in (1, 5):
+        mat = renewal(alpha0=50.0, alpha_birth=0.0, renew_rule=rule)
+        p = hmicro.MaterialPoint(mat, stress=stress0)
+        p.update(np.zeros(4))
+        e0, s0 = p.statev[3], p.stress.copy()
+        h1 = _hexagons(p.material, p.statev, 1)
+        p.update(d)
+        out[rule] = p.stress.copy()
+    pm = -0.5*(s0[0] + s0[1])
+    assert pm == pytest.approx(225e3, rel=1e-12)
+    assert np.max(np.abs(h1["s1"] - h1["s2"])) > 0.1*pm
+    b = _hexagons(p.material, p.statev, 2)
+    born = b["w"] > 0
+    assert np.count_nonzero(born) >= 5
+    np.testing.assert_allclose(b["s1"][born], pm, rtol=1e-9)
+    np.testing.assert_allclose(b["s2"][born], pm, rtol=1e-9)
+    np.testing.assert_allclose(b["area"][born], 2*np.pi*p.material.rg**2*(1.0 + e0), rtol=1e-10)
+    assert -(out[5][0] + out[5][1]) > -(out[1][0] + out[1][1])
+
+
+def test_loaded_births_tangent_on_loading():
+    """DDSDDE equals a central finite difference (h = 1e-8, 1e-6 relative) on a loading path
+    past the peak with RENEW_RULE 5: the births' stress enters with the derivative of their
+    weight, their state (a function of the start of the increment) with none."""
+    mat = renewal(alpha_birth=0.0, renew_rule=5)
+    point = loaded(mat, 40, (-1e-3, 1.1e-3, 0.0, 1e-4))
+    deps = np.array([-1e-4, 6e-5, 0.0, 2e-5])
+    assert np.count_nonzero(point.statev[mat.layout.block("W", cohort=2)]) > 0
+    # the births are loaded here (the packing's void ratio gives an admissible angle): the
+    # same state with RENEW_RULE 1 gives another stress
+    props1 = mat.props.copy()
+    props1[12] = 1.0
+    s1 = _call(props1, point.stress, point.statev, deps)[0]
+    s5 = _call(mat.props, point.stress, point.statev, deps)[0]
+    assert np.max(np.abs(s5 - s1)) > 1e-4*np.max(np.abs(s1))
+    assert_tangent(point, deps, rtol=1e-6)
+
+
+def _mean_eta(rule, p0, alpha0=42.8, strain=1.0):
+    m = renewal(alpha0=alpha0, alpha_birth=0.0, renew_rule=rule)
+    r = lab.drained_biaxial(m, p0=p0, axial_strain=strain, steps=int(round(1000*strain)))
+    ea = np.abs(r.data["axial_strain"])
+    i = int(np.argmin(np.abs(ea - 0.5)))
+    return float(np.mean((r.data["q"]/r.data["p"])[i:]))
+
+
+def test_loaded_births_flatten_m_over_the_pressure():
+    """Drained compression to 100 %, alpha_0 = 42.8 deg, M as the mean q/p over 50-100 %
+    (docs/critical_state.md: 0.661 / 0.679 at 100 / 400 kPa with births that just touch,
+    0.646 / 0.647 with loaded births): M(400 kPa)/M(100 kPa) - 1 is above 2 % for RENEW_RULE 1
+    and within 1 % for RENEW_RULE 5."""
+    r1 = _mean_eta(1, 400e3)/_mean_eta(1, 100e3) - 1.0
+    r5 = _mean_eta(5, 400e3)/_mean_eta(5, 100e3) - 1.0
+    assert r1 > 0.02 and abs(r5) < 0.01, (r1, r5)

@@ -45,8 +45,11 @@ class HModel(MaterialBase):
     renew_rule : int
         Renewal rule when lambda_h > 0 (docs/critical_state.md#birth-rules-tried), the sum of
         1 (births at the angle of a just-touching hexagon at the packing's void ratio,
-        (1 + e0) exp(-eps_v) - 1, which STATEV 4 then holds; needs alpha_birth = 0) and 2 (in
-        dilative directions the open hexagons are lost first); 0 (the default) is neither.
+        (1 + e0) exp(-eps_v) - 1, which STATEV 4 then holds; needs alpha_birth = 0), 2 (in
+        dilative directions the open hexagons are lost first) and 4 (with 1 only: the births
+        carry the mean stress of the start of the increment instead of just touching, at the
+        angle where the loaded hexagon has the packing's void ratio); 0 (the default) is
+        none: 0, 1, 2, 3, 5 or 7.
 
     Notes
     -----
