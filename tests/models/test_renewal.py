@@ -393,7 +393,7 @@ def test_packing_rule_forgets_the_initial_density():
 
 
 # --- RENEW_RULE 5 (and 7): the births carry the mean stress of the start of the increment
-# (docs/critical_state.md#rules-tried-against-it)
+# (docs/critical_state.md#loaded-births)
 
 def _hexagons(mat, statev, cohort):
     """Angle (rad), T1, l1, l2, weight and, from Eqs 15-16 and 22-23, the principal stresses

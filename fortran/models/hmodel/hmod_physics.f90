@@ -1076,7 +1076,7 @@ contains
     sb = sin(a)
   end subroutine birth_angle
 
-  !> The birth of RENEW_LOADED (docs/critical_state.md#rules-tried-against-it) [choice: a new
+  !> The birth of RENEW_LOADED (docs/critical_state.md#loaded-births) [choice: a new
   !> hexagon forms in equilibrium with the stress the packing carries, as hmodel_init builds
   !> the initial hexagons in equilibrium with the initial stress, instead of just touching
   !> with no force]: hex_init under the isotropic mean stress p of the start of the increment
