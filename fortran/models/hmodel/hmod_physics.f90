@@ -435,11 +435,12 @@ contains
   !>   Omega (exp(LAMBDA_H deps_nn) - 1) are born at the end of the increment (Omega: the
   !>   direction's total weight), both contacts just touching, T1 = 0, at the opening angle
   !>   of birth_angle (ALPHA_BIRTH, or from a void ratio when ALPHA_BIRTH = 0: that of the
-  !>   hexagons carrying force, or with RENEW_PACKING that of the packing, STATEV 4).
+  !>   hexagons carrying force, or with RENEW_PACKING that of the packing, STATEV 4); with
+  !>   RENEW_LOADED instead in equilibrium with the mean stress of sig_old (loaded_birth).
   !> Every cohort is solved as the paper model's hexagons (Eqs 9-20, sub-increments and
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
-  !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
-  !> the derivatives of the weights with respect to deps_nn. The birth then enters the stored
+  !> w_k W_ck, the new hexagons included (they add volume, and no force unless loaded). The
+  !> tangent includes the derivatives of the weights with respect to deps_nn. The birth then enters the stored
   !> state by merge_birth (after the stress: the stress and tangent returned are those of the
   !> unmerged population [choice: the merge moves the Love sum by O(increment), see
   !> docs/critical_state.md#cohorts]).
@@ -591,6 +592,10 @@ contains
     ! angle replaces cb, sb; where loaded_birth finds none, the births just touch)
     loaded = .false.
     pb = 0.5_wp*(sig_old(1) + sig_old(2))
+    tbl = 0.0_wp
+    l1bl = 0.0_wp
+    l2bl = 0.0_wp
+    vbl = 0.0_wp
     if (iand(par%renew_rule, RENEW_LOADED) /= 0) &
       call loaded_birth(par, hp, pb, eb, cb, sb, tbl, l1bl, l2bl, vbl, loaded)
 
