@@ -440,10 +440,10 @@ contains
   !> Every cohort is solved as the paper model's hexagons (Eqs 9-20, sub-increments and
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, and no force unless loaded). The
-  !> tangent includes the derivatives of the weights with respect to deps_nn. The birth then enters the stored
-  !> state by merge_birth (after the stress: the stress and tangent returned are those of the
-  !> unmerged population [choice: the merge moves the Love sum by O(increment), see
-  !> docs/critical_state.md#cohorts]).
+  !> tangent includes the derivatives of the weights with respect to deps_nn. The birth then
+  !> enters the stored state by merge_birth (after the stress: the stress and tangent returned
+  !> are those of the unmerged population [choice: the merge moves the Love sum by
+  !> O(increment), see docs/critical_state.md#cohorts]).
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
@@ -1100,7 +1100,7 @@ contains
     type(hex_params), intent(in) :: hp     !! contact constants
     real(wp), intent(in) :: p              !! mean stress at the start of the increment, compr. > 0
     real(wp), intent(in) :: e              !! the packing's void ratio (-)
-    real(wp), intent(inout) :: cb, sb      !! cos, sin of the birth angle: just touching in, loaded out
+    real(wp), intent(inout) :: cb, sb      !! cos, sin of the birth angle (just touching in)
     real(wp), intent(out) :: tb            !! T1 of the birth (force)
     real(wp), intent(out) :: l1b, l2b      !! its length and width (length)
     real(wp), intent(out) :: vb            !! its volume v = h l2 (l1 + d2)/2 (length^3)

@@ -15,7 +15,7 @@
 !> | 10    | DE_MAX  | -              | largest accepted strain increment (0: default 0.05)  | 0, [1e-6, 1]     |
 !> | 11    | LAMBDA_H| -              | hexagon renewal rate (0: off, the paper model)       | [0, 1000]        |
 !> | 12    | ALPHA_BIRTH | deg        | opening angle of new hexagons (0: from void ratio)   | 0, (0, 90)       |
-!> | 13    | RENEW_RULE | -           | renewal rule: 0 as below, +1 packing, +2 open losses, +4 loaded births | 0, 1, 2, 3, 5, 7 |
+!> | 13    | RENEW_RULE | -           | 0 as below; +1 packing, +2 open losses, +4 loaded    | 0-3, 5, 7        |
 !>
 !> PROPS 11 to 13 are optional [choice: decks written for the paper model keep working]: a
 !> PROPS of 10 entries reads as LAMBDA_H = 0 (no renewal, docs/critical_state.md), one of 12
