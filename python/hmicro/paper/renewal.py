@@ -21,6 +21,7 @@ BEYOND_RULES = {
     "births at 51 deg": dict(lambda_h=10.0, alpha_birth=51.0),
     "births from the void ratio": dict(lambda_h=10.0, alpha_birth=0.0),
     "births at the packing void ratio": dict(lambda_h=10.0, alpha_birth=0.0, renew_rule=1),
+    "packing, births loaded": dict(lambda_h=10.0, alpha_birth=0.0, renew_rule=5),
     "packing void ratio, kn x 100": dict(lambda_h=10.0, alpha_birth=0.0, renew_rule=1,
                                          kn=1.0e8, kt=5.0e7)}
 #: initial densities (alpha_0, deg) and pressures (Pa) of :func:`beyond`
@@ -28,13 +29,14 @@ BEYOND_ALPHA0 = (42.8, 50.0)
 BEYOND_P0 = (100e3, 200e3, 400e3)
 
 
-def beyond(out, axial_strain: float = 0.6, steps: int = 600, ndir: int = 36) -> str:
+def beyond(out, axial_strain: float = 1.0, steps: int = 1000, ndir: int = 36) -> str:
     """Drained (and undrained) biaxial compression to ``axial_strain`` at 100, 200, 400 kPa
     from two initial densities, with and without hexagon renewal: figures
     ``beyond_drained.png``, ``beyond_undrained.png`` and the table ``beyond_results.md`` in
     ``out``. The void ratio is the macroscopic one, (1 + e0) exp(-eps_v) - 1. M is the mean
-    q/p over the last 10 % of axial strain (its range in brackets: q/p waves as the renewed
-    cohorts open and are replaced). Returns the table (markdown)."""
+    q/p over the second half of the run and over its last 10 % of axial strain (that one's
+    range in brackets: q/p waves as the renewed cohorts open and are replaced, so the long
+    mean is the steadier figure). Returns the table (markdown)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -42,11 +44,13 @@ def beyond(out, axial_strain: float = 0.6, steps: int = 600, ndir: int = 36) -> 
     out.mkdir(parents=True, exist_ok=True)
     e_end = f"{100*axial_strain:.0f} %"
     e_win = f"{100*(axial_strain - 0.1):.0f}-{100*axial_strain:.0f} %"
+    e_half = f"{50*axial_strain:.0f}-{100*axial_strain:.0f} %"
     marks = (axial_strain/3, 2*axial_strain/3, axial_strain)
     rows = [f"| rule | alpha_0 | p0 (kPa) | peak q/p | q/p at "
-            f"{' / '.join(f'{100*x:.0f}' for x in marks)} % | M (mean q/p over {e_win}) | "
+            f"{' / '.join(f'{100*x:.0f}' for x in marks)} % | M (mean q/p over {e_half}) | "
+            f"mean q/p over {e_win} | "
             f"deps_v/deps_1 over {e_win} | e at {e_end} | p at {e_end} (kPa) |",
-            "|---|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|---|"]
     undrained = ["| rule | alpha_0 | p0 (kPa) | p at 10 / 20 % (kPa) | q/p at 10 / 20 % |",
                  "|---|---|---|---|---|"]
     nr = len(BEYOND_RULES)
@@ -66,10 +70,12 @@ def beyond(out, axial_strain: float = 0.6, steps: int = 600, ndir: int = 36) -> 
                 e = (1.0 + d["void_ratio"][0])*np.exp(-ev) - 1.0
                 at = [int(np.argmin(np.abs(ea - x))) for x in marks]
                 i0 = int(np.argmin(np.abs(ea - (axial_strain - 0.1))))
+                ih = int(np.argmin(np.abs(ea - 0.5*axial_strain)))
                 dv = (ev[-1] - ev[i0])/(ea[-1] - ea[i0])
                 w = eta[i0:]
                 rows.append(f"| {label} | {a0:g} | {p0/1e3:.0f} | {eta.max():.3f} | "
-                            f"{' / '.join(f'{eta[i]:.3f}' for i in at)} | {w.mean():.3f} "
+                            f"{' / '.join(f'{eta[i]:.3f}' for i in at)} | {eta[ih:].mean():.3f} | "
+                            f"{w.mean():.3f} "
                             f"[{w.min():.3f}, {w.max():.3f}] | "
                             f"{dv:+.3f} | {e[-1]:.4f} | {d['p'][-1]/1e3:.0f} |")
                 ax[0, j].plot(100*ea, eta, ls, color=colors[p0], lw=1)

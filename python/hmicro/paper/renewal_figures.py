@@ -6,8 +6,9 @@ of both models.
 :func:`hmicro.paper.beyond`). Both models are Table 2 with the same directions and increments as
 ``hmicro paper`` (90 directions, 1000 increments per 10 % axial strain); the renewed model adds
 ``lambda_h``, ``alpha_birth`` and ``renew_rule`` (default: the best rule of
-docs/critical_state.md, births at the packing's void ratio, RENEW_RULE = 1, LAMBDA_H = 10).
-The runs go further than the paper's figures (to 60 % axial strain) so that the residual
+docs/critical_state.md, births at the packing's void ratio loaded under the mean stress,
+RENEW_RULE = 5, LAMBDA_H = 10).
+The runs go further than the paper's figures (to 100 % axial strain) so that the residual
 state shows. Nothing is fitted.
 """
 from __future__ import annotations
@@ -26,8 +27,8 @@ __all__ = ["RENEWAL_RULE", "RenewalRuns", "compute_renewal", "renewal_markdown",
            "renewal_figures"]
 
 #: the renewal rule of the comparison: (lambda_h, alpha_birth in deg, renew_rule); the
-#: packing rule (docs/critical_state.md#birth-rules-tried) needs alpha_birth = 0
-RENEWAL_RULE = (10.0, 0.0, 1)
+#: packing rule with loaded births (docs/critical_state.md#loaded-births) needs alpha_birth = 0
+RENEWAL_RULE = (10.0, 0.0, 5)
 #: confining pressures of Fig. 14 (Pa)
 FIG14_P0 = (100e3, 200e3, 300e3, 400e3)
 #: the two models compared (keys of RenewalRuns.runs and .numbers)
@@ -61,7 +62,7 @@ def _mean_qp(res, a: float) -> float:
 
 
 def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENEWAL_RULE[1],
-                    ndir: int = 90, per10: int = 1000, strain: float = 0.6,
+                    ndir: int = 90, per10: int = 1000, strain: float = 1.0,
                     p0: float = 200e3, quick: bool = False,
                     renew_rule: int = RENEWAL_RULE[2]) -> RenewalRuns:
     """Run Figs 9, 10, 12, 14 and 15 with the paper model (Table 2) and with renewal.
@@ -83,7 +84,8 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         36 directions, 250 increments per 10 %, coarse critical R (tests).
     renew_rule : int
         RENEW_RULE of the renewed model (0: births at ``alpha_birth``; 1: at the packing's
-        void ratio, with ``alpha_birth = 0``; docs/critical_state.md#birth-rules-tried).
+        void ratio, with ``alpha_birth = 0``; 5: the same, loaded under the mean stress;
+        docs/critical_state.md#birth-rules-tried).
 
     Returns
     -------
@@ -111,7 +113,7 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
         num["qp_peak"] = float(eta[i])
         num["peak_at"] = float(c.axial_strain[i])
         num["phi_peak"] = float(np.degrees(np.arcsin(eta[i]/2)))
-        for x in sorted({0.1, 0.2, 0.3, 0.4, strain}):
+        for x in _qp_at(strain):
             num[f"qp_{x:g}"] = float(eta[_at(c, x)])
         iv = int(np.argmax(c.volumetric_strain))
         num["max_contraction"] = float(c.volumetric_strain[iv])
@@ -137,8 +139,10 @@ def compute_renewal(lambda_h: float = RENEWAL_RULE[0], alpha_birth: float = RENE
                for r in (R[f"p{p/1e3:.0f}"] for p in FIG14_P0)]
         qend = [float(r.q[-1]/r.p[-1]) for r in (R[f"p{p/1e3:.0f}"] for p in FIG14_P0)]
         num["fig14_peak"], num["fig14_10"], num["fig14_end"] = pk, q10, qend
-        # M: the mean q/p over the last 10 % of axial strain (q/p waves with renewal)
-        num["fig14_M"] = [_mean_qp(R[f"p{p/1e3:.0f}"], strain - 0.1) for p in FIG14_P0]
+        # M: the mean q/p over the second half of the run and over its last 10 % (q/p waves
+        # with renewal: the long mean is the steadier one)
+        num["fig14_M"] = [_mean_qp(R[f"p{p/1e3:.0f}"], 0.5*strain) for p in FIG14_P0]
+        num["fig14_M10"] = [_mean_qp(R[f"p{p/1e3:.0f}"], strain - 0.1) for p in FIG14_P0]
         # Fig. 15: proportional strain paths, limit states, critical R
         f15 = {}
         for r_ in FIG15_R:
@@ -161,7 +165,7 @@ def _rule_text(s: dict) -> str:
 
 
 def _qp_at(st: float) -> list[float]:
-    return sorted({0.1, 0.2, 0.3, 0.4, st})
+    return sorted({x for x in (0.1, 0.2, 0.3, 0.4, 0.6) if x < st} | {st})
 
 
 def _pair(rr: RenewalRuns, fmt) -> tuple[str, str]:
@@ -216,9 +220,12 @@ def renewal_markdown(rr: RenewalRuns) -> str:
          *_pair(rr, lambda n: rng(n["fig14_10"]))),
         ("Fig. 14", f"q/p at {pc} at 100 / 200 / 300 / 400 kPa", "(beyond the figure)",
          *_pair(rr, lambda n: " / ".join(f"{x:.3f}" for x in n["fig14_end"]))),
-        ("Fig. 14", f"M, the mean q/p over {100*st - 10:.0f}-{pc}, at 100 / 200 / 300 / "
+        ("Fig. 14", f"M, the mean q/p over {50*st:.0f}-{pc}, at 100 / 200 / 300 / "
          "400 kPa", "(beyond the figure)",
          *_pair(rr, lambda n: " / ".join(f"{x:.3f}" for x in n["fig14_M"]))),
+        ("Fig. 14", f"mean q/p over {100*st - 10:.0f}-{pc}, at 100 / 200 / 300 / 400 kPa",
+         "(beyond the figure)",
+         *_pair(rr, lambda n: " / ".join(f"{x:.3f}" for x in n["fig14_M10"]))),
         ("Fig. 15", "critical R (paths to 10 % / 5 %)", "-1.2",
          *_pair(rr, lambda n: f"{n['critical_R_10']:.2f} / {n['critical_R_5']:.2f}")),
         ("Fig. 15", f"R = {min(FIG15_R):g}: p at 10 %", "stresses vanish (liquefaction)",
