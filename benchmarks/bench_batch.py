@@ -11,6 +11,12 @@ than states; then the same at 1e-3 increments and at NDIR 36, the 64 points as c
 speed-bar state (as bench_kernel.py's last lines), and the microdirectional model (MODEL = 2,
 NDIR 151) after the loading of benchmarks/bench_microdir.py.
 
+For the H-model, the column "core/single" is the floor of any batch entry whose points are
+bit-identical to single calls: the same points through the update alone (mode "core",
+hm_testing:core_points: the H-model's hmodel_update_dirs point after point on a direction set
+made once, without the layout, increment and state checks, the sign conversions and the 6x6
+tangent; its STATEV is that of single calls bit for bit, tests/kernel/test_batch_entry.py).
+
 Each figure is the minimum over interleaved repetitions (single, batch, single, ...): the
 machines this runs on are shared. Needs the test build (-Dtesting=true). Not a test: prints
 figures only.
@@ -64,28 +70,33 @@ def arrays(states, npt: int, dstran):
     return stress, statev, de
 
 
-def per_point(states, dstran, props, reps: int, work: float):
-    """Minimum microseconds per point of single calls and of the batch, for each of SIZES."""
+def per_point(states, dstran, props, reps: int, work: float, core: bool = False):
+    """Minimum microseconds per point of single calls, of the batch and (core) of the update
+    alone, for each of SIZES."""
     rows = []
+    modes = (0, 1, 2) if core else (0, 1)
     for npt in SIZES:
         st, sv, de = arrays(states, npt, dstran)
         ncalls = max(3, int(10*work/npt))
-        best = [np.inf, np.inf]
+        best = [np.inf]*3
         for _ in range(reps):
-            for mode in (0, 1):
+            for mode in modes:
                 sec, status = _testing.hm_bench_points(st, sv, de, props, ncalls, mode)
                 if status != 0:
                     raise RuntimeError(f"benchmark call failed with status {status}")
                 best[mode] = min(best[mode], sec)
-        rows.append((npt, best[0]*1e6, best[1]*1e6))
+        rows.append((npt, best[0]*1e6, best[1]*1e6, best[2]*1e6))
     return rows
 
 
 def report(title: str, rows) -> None:
     print(title)
-    print(f"{'points':>8} {'single us/pt':>13} {'batch us/pt':>12} {'batch/single':>13}")
-    for npt, ts, tb in rows:
-        print(f"{npt:>8} {ts:>13.3f} {tb:>12.3f} {tb/ts:>13.3f}")
+    core = any(np.isfinite(tc) for *_, tc in rows)
+    print(f"{'points':>8} {'single us/pt':>13} {'batch us/pt':>12} {'batch/single':>13}"
+          + (f" {'core us/pt':>11} {'core/single':>12}" if core else ""))
+    for npt, ts, tb, tc in rows:
+        print(f"{npt:>8} {ts:>13.3f} {tb:>12.3f} {tb/ts:>13.3f}"
+              + (f" {tc:>11.3f} {tc/ts:>12.3f}" if core else ""))
 
 
 def main(argv=None) -> None:
@@ -103,10 +114,11 @@ def main(argv=None) -> None:
                                          if ndir == 90 else [])
         for label, d in sizes:
             report(f"\nH-model (MODEL = 1), NDIR {ndir}, increments {label}, {len(states)} states "
-                   f"of the sliding path", per_point(states, d, props, args.reps, 4e5/ndir))
+                   f"of the sliding path", per_point(states, d, props, args.reps, 4e5/ndir,
+                                                     core=True))
         if ndir == 90:
             st, sv = states[-1]
-            rows = per_point([(st, sv)], deps*0.1, props, args.reps, 4e5/ndir)
+            rows = per_point([(st, sv)], deps*0.1, props, args.reps, 4e5/ndir, core=True)
             report("\nH-model, NDIR 90, increments 2e-5, copies of one state (bench_kernel.py)",
                    rows)
 

@@ -190,7 +190,8 @@ subroutine hm_bench_batch(stress0, statev0, dstran, props, ntens, nstatv, nprops
 end subroutine hm_bench_batch
 
 !> Benchmark of the C entries on npt points of their own (hm_testing:bench_points): mode 0,
-!> npt hmicro_update calls; mode 1, one hmicro_update_batch call. Seconds per point.
+!> npt hmicro_update calls; mode 1, one hmicro_update_batch call; mode 2, the H-model's update
+!> alone (hm_testing:core_points). Seconds per point.
 subroutine hm_bench_points(stress0, statev0, dstran, props, ntens, nstatv, nprops, npt, ncalls, &
                            mode, seconds, status)
   use hm_kinds, only: wp
@@ -203,6 +204,20 @@ subroutine hm_bench_points(stress0, statev0, dstran, props, ntens, nstatv, nprop
   integer, intent(out) :: status
   call bench_points(stress0, statev0, dstran, props, ncalls, mode, seconds, status)
 end subroutine hm_bench_points
+
+!> The H-model's update alone on npt points (hm_testing:core_points, the floor of
+!> benchmarks/bench_batch.py), for a test to hold its STATEV to that of single calls.
+subroutine hm_core_points(props, statev, dstran, nprops, nstatv, ntens, npt, sig, dd, status)
+  use hm_kinds, only: wp
+  use hm_testing, only: core_points
+  implicit none
+  integer, intent(in) :: nprops, nstatv, ntens, npt
+  real(wp), intent(in) :: props(nprops), dstran(ntens, npt)
+  real(wp), intent(inout) :: statev(nstatv, npt)
+  real(wp), intent(out) :: sig(3, npt), dd(3, 3, npt)
+  integer, intent(out) :: status
+  call core_points(props, statev, dstran, sig, dd, status)
+end subroutine hm_core_points
 
 !> The same points through one hmicro_update_batch call and through single hmicro_update calls
 !> (hm_testing:batch_compare), for a test to hold them bit for bit.

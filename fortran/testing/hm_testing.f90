@@ -1,12 +1,18 @@
 !> Test-only building blocks of hmicro._testing (meson option -Dtesting=true), kept out of the
-!> f2py-parsed layer: a timing loop over the C entries.
+!> f2py-parsed layer: timing loops over the C entries, and the H-model's update alone on many
+!> points (core_points: the floor of a batch entry whose points are bit-identical to single
+!> calls).
 module hm_testing
   use, intrinsic :: iso_c_binding, only: c_int, c_double
   use, intrinsic :: iso_fortran_env, only: int64
+  use hmod_props, only: hmod_params, hmod_params_from_props
+  use hmod_state, only: hmod_nstatv
+  use hmod_physics, only: hmodel_update_dirs
+  use hm_circle, only: circle_directions
   implicit none
   private
 
-  public :: bench_batch, bench_points, batch_compare
+  public :: bench_batch, bench_points, batch_compare, core_points
 
 contains
 
@@ -81,8 +87,9 @@ contains
   end subroutine bench_batch
 
   !> bench_batch on npt points of their own: stress0(:, j), statev0(:, j), increment dstran(:, j).
-  !> Mode 0, npt hmicro_update calls; mode 1, one hmicro_update_batch call. Repeated ncalls
-  !> times from the same states (copied outside the timed region). Seconds per point.
+  !> Mode 0, npt hmicro_update calls; mode 1, one hmicro_update_batch call; mode 2 (the H-model
+  !> without renewal only), core_points: the update alone. Repeated ncalls times from the same
+  !> states (copied outside the timed region). Seconds per point.
   subroutine bench_points(stress0, statev0, dstran, props, ncalls, mode, seconds, status)
     interface
       subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
@@ -112,16 +119,17 @@ contains
     integer, intent(in) :: ncalls, mode                  !! repetitions, entry used
     real(c_double), intent(out) :: seconds               !! seconds per point
     integer, intent(out) :: status                       !! 0, or a status code met
-    real(c_double), allocatable :: st(:, :), sv(:, :), dd(:, :, :)
+    real(c_double), allocatable :: st(:, :), sv(:, :), dd(:, :, :), sg(:, :), dq(:, :, :)
     integer(c_int), allocatable :: ist(:)
     real(c_double) :: info(4)
     integer(c_int) :: nsub, s1
     integer(int64) :: t0, t1, rate, total
-    integer :: i, j, npt, ntens, nstatv
+    integer :: i, j, npt, ntens, nstatv, s2
     ntens = size(stress0, 1)
     npt = size(stress0, 2)
     nstatv = size(statev0, 1)
-    allocate (st(ntens, npt), sv(nstatv, npt), dd(ntens, ntens, npt), ist(npt))
+    allocate (st(ntens, npt), sv(nstatv, npt), dd(ntens, ntens, npt), ist(npt), sg(3, npt), &
+              dq(3, 3, npt))
     status = 0
     total = 0
     rate = 1
@@ -133,6 +141,9 @@ contains
         call hmicro_update_batch(int(npt, c_int), int(ntens, c_int), int(nstatv, c_int), &
                                  int(size(props), c_int), st, sv, dd, dstran, props, ist)
         if (any(ist /= 0)) status = int(maxval(abs(ist)))
+      else if (mode == 2) then
+        call core_points(props, sv, dstran, sg, dq, s2)
+        if (s2 /= 0) status = s2
       else
         do j = 1, npt
           call hmicro_update(int(ntens, c_int), int(nstatv, c_int), int(size(props), c_int), &
@@ -196,5 +207,40 @@ contains
       sstat(j) = s1
     end do
   end subroutine batch_compare
+
+  !> The H-model's update alone (MODEL = 1 without renewal), point after point on the columns
+  !> of statev: PROPS read and the direction set made once, then for each point only
+  !> hmod_physics:hmodel_update_dirs on its in-plane increment, as hmicro_update and
+  !> hmicro_update_batch call it for a point in a sound state, its STATEV updated in place. Left
+  !> out: the layout, increment and state checks, the first call, the sign conversions of the
+  !> stress and the 6x6 tangent. So the new STATEV is bit for bit that of a single call (a
+  !> test), and the time is the floor of any batch entry whose points are bit-identical to
+  !> single calls and which keeps the update itself (benchmarks/bench_batch.py).
+  subroutine core_points(props, statev, dstran, sig, dd, status)
+    real(c_double), intent(in) :: props(:)            !! PROPS of the H-model, NCOH = 1
+    real(c_double), intent(inout) :: statev(:, :)     !! STATEV (NSTATV, npt), of sound states
+    real(c_double), intent(in) :: dstran(:, :)        !! DSTRAN (NTENS = 4 or 6, npt), tension +
+    real(c_double), intent(out) :: sig(:, :)          !! new stress (11, 22, 12; 3, npt), compression +
+    real(c_double), intent(out) :: dd(:, :, :)        !! in-plane tangent (3, 3, npt)
+    integer, intent(out) :: status                    !! 0; -1: not the H-model without renewal; else a code met
+    type(hmod_params) :: par
+    real(c_double), allocatable :: pnw(:, :)
+    real(c_double) :: d2(3), info(4)
+    integer :: j, st, bad, need
+    call hmod_params_from_props(props, par, st, bad)
+    status = -1
+    if (st /= 0 .or. par%ncoh /= 1) return
+    need = hmod_nstatv(par%ndir, par%ncoh)
+    if (size(statev, 1) < need) return
+    status = 0
+    allocate (pnw(par%ndir, 4))
+    call circle_directions(par%ndir, pnw(:, 1:3), pnw(:, 4))
+    do j = 1, size(statev, 2)
+      d2 = -dstran([1, 2, 4], j)
+      call hmodel_update_dirs(par, pnw(:, 1:3), pnw(:, 4), d2, statev(1:need, j), sig(:, j), &
+                              dd(:, :, j), st, info)
+      if (st /= 0) status = st
+    end do
+  end subroutine core_points
 
 end module hm_testing

@@ -167,6 +167,47 @@ def test_batch_of_different_states_is_bit_identical(name, mat, ntens):
     assert np.all(changed)                                       # every good point updated
 
 
+
+@pytest.mark.parametrize("ndir,ntens", [(90, 4), (36, 6)])
+def test_core_floor_is_the_update_of_single_calls(ndir, ntens):
+    """The floor of benchmarks/bench_batch.py (hm_testing:core_points, the H-model's update
+    alone on each point: no checks, no conversions) does the very work of single calls: on 48
+    points in states of their own, with increments of one sub-increment and of two, its STATEV,
+    in-plane stress and in-plane tangent are those of hmicro_update bit for bit."""
+    rng = np.random.default_rng(11)
+    mat = hmicro.HModel.paper_table2(ndir=ndir)
+    states = _path_states(mat, ntens, 24)
+    npt = 48
+    stress = np.asfortranarray(np.stack([states[i % 24][0] for i in range(npt)], 1))
+    statev = np.asfortranarray(np.stack([states[i % 24][1] for i in range(npt)], 1))
+    dstran = np.zeros((ntens, npt))
+    size = 10.0**rng.uniform(-6, -3, npt)
+    dstran[0] = size*rng.uniform(-1, 1, npt)
+    dstran[1] = size*rng.uniform(-1, 1, npt)
+    dstran[3] = size*rng.uniform(-1, 1, npt)
+    dstran[:, [4, 30]] *= 1.5e-2/np.max(np.abs(dstran[:, [4, 30]]), axis=0)  # two sub-steps
+    dstran = np.asfortranarray(dstran)
+    props = np.ascontiguousarray(mat.props)
+    *_, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev, dstran, props)
+    assert np.all(sstat == 0)
+    assert np.all(ssv[6, [4, 30]] == 2.0)                # HS_NSUB: the two-sub-step points
+    csv = statev.copy(order="F")
+    sig, dd, status = _testing.hm_core_points(props, csv, dstran)
+    assert status == 0
+    plane = [0, 1, 3]
+    assert np.array_equal(csv.view(np.uint64), ssv.view(np.uint64))
+    assert np.array_equal((-sig).view(np.uint64),
+                          np.ascontiguousarray(sst[plane]).view(np.uint64))
+    assert np.array_equal(dd.view(np.uint64),
+                          np.ascontiguousarray(sdd[plane][:, plane]).view(np.uint64))
+    assert np.any(csv != statev, axis=0).all()
+    # renewal is not covered by the floor: refused with -1, the states untouched
+    ren = hmicro.HModel.paper_table2(ndir=24, lambda_h=5.0)
+    sv0 = np.asfortranarray(np.zeros((ren.nstatv, 2)))
+    *_, status = _testing.hm_core_points(np.ascontiguousarray(ren.props), sv0,
+                                         np.asfortranarray(np.zeros((4, 2))))
+    assert status == -1 and not sv0.any()
+
 def test_batch_refused_as_a_whole():
     """What all points share is checked once: PROPS out of range, or a stress layout the
     kernel does not take, refuses every point with the status of its single call, each
