@@ -90,7 +90,7 @@ contains
     real(wp), allocatable :: sig(:, :), deps(:, :), dd(:, :, :), info(:, :), sig0(:, :)
     integer, allocatable :: nsub(:)
     real(wp) :: inf(4)
-    integer :: ntens, npt, i, ierr, ns
+    integer :: ntens, npt, i, j, ierr, ns
 
     ntens = size(stress, 1)
     npt = size(stress, 2)
@@ -120,12 +120,14 @@ contains
       end do
       return
     end if
-    ! 2. tension positive -> compression positive
+    ! 2. tension positive -> compression positive (entries 5, 6 zeroed first, then those of the
+    ! layout: copies of fixed length, a few vector moves, where one of length NTENS was a
+    ! library call per point and per column)
     do i = 1, npt
+      sig(5:6, i) = 0.0_wp
+      deps(5:6, i) = 0.0_wp
       sig(1:ntens, i) = -stress(:, i)
-      sig(ntens + 1:6, i) = 0.0_wp
       deps(1:ntens, i) = -dstran(:, i)
-      deps(ntens + 1:6, i) = 0.0_wp
     end do
     ! 3. material
     call material_update_batch(props, statev, sig, deps, dd, nsub, status, info, sig0)
@@ -133,9 +135,16 @@ contains
     do i = 1, npt
       if (status(i) /= HM_OK) then
         call identity(ddsdde(:, :, i))
+      else if (ntens == 4) then
+        stress(1:4, i) = -sig(1:4, i)
+        do j = 1, 4
+          ddsdde(1:4, j, i) = dd(1:4, j, i)
+        end do
       else
-        stress(:, i) = -sig(1:ntens, i)
-        ddsdde(:, :, i) = dd(1:ntens, 1:ntens, i)
+        stress(1:6, i) = -sig(1:6, i)
+        do j = 1, 6
+          ddsdde(1:6, j, i) = dd(1:6, j, i)
+        end do
       end if
     end do
   end subroutine umat_core_batch

@@ -176,7 +176,8 @@ contains
     if (size(statev) < need) then
       status = HM_ERR_NSTATV
       info = [real(size(statev), wp), real(need, wp), real(ndir, wp), 0.0_wp]
-    else if (.not. all(finite(deps))) then
+    ! (finite() written out: it is not inlined across modules)
+    else if (.not. all(abs(deps) <= huge(deps))) then
       status = HM_ERR_NONFINITE_STRAIN
     else if (emax > de_max) then
       status = HM_ERR_INCREMENT_TOO_LARGE

@@ -107,11 +107,13 @@ contains
     real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     type(hmod_params) :: par
 
-    sig_start = sig
-    ddsdde = 0.0_wp
-    nsub = 0
     call checked_params(props, par, status, info)
-    if (status /= HM_OK) return
+    if (status /= HM_OK) then
+      sig_start = sig
+      ddsdde = 0.0_wp
+      nsub = 0
+      return
+    end if
     call hmod_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start)
   end subroutine hmod_update
 
@@ -135,15 +137,20 @@ contains
     real(wp) :: inf(4)
     integer :: i, st, ierr
 
-    sig_start = sig
-    ddsdde = 0.0_wp
-    nsub = 0
     call checked_params(props, par, st, inf)
     do i = 1, size(status)
       status(i) = st
       info(:, i) = inf
     end do
-    if (st /= HM_OK) return
+    if (st /= HM_OK) then
+      sig_start = sig
+      ddsdde = 0.0_wp
+      nsub = 0
+      return
+    end if
+    ! (each point's sig_start, ddsdde and nsub are set by hmod_update_par: the tangent zeroed
+    ! there, on its explicit 6x6 shape, is a few vector stores; on the (6, 6, npt) array here it
+    ! was a library call per column)
     ierr = 1
     if (par%ncoh == 1) allocate (pnw(par%ndir, 4), stat=ierr)
     if (ierr == 0) then
@@ -170,17 +177,20 @@ contains
     real(wp), intent(inout) :: statev(:)     !! STATEV (see hmod_state)
     real(wp), intent(inout) :: sig(6)        !! stress, compression positive
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
-    real(wp), intent(inout) :: ddsdde(6, 6)  !! consistent tangent d sig / d deps (zero on entry)
-    integer, intent(inout) :: nsub           !! sub-increments used (zero on entry)
+    real(wp), intent(out) :: ddsdde(6, 6)    !! consistent tangent d sig / d deps (zero if refused)
+    integer, intent(out) :: nsub             !! sub-increments used (zero if refused)
     integer, intent(out) :: status           !! HM_OK or an HM_ERR_* code
     real(wp), intent(inout) :: info(4)       !! details for the message (those of checked_params)
-    real(wp), intent(inout) :: sig_start(6)  !! stress at the start of the increment (sig on entry)
+    real(wp), intent(out) :: sig_start(6)    !! stress at the start of the increment
     real(wp), intent(in), optional, contiguous :: pn(:, :)   !! circle_directions: n (x) n (-)
     real(wp), intent(in), optional, contiguous :: w(:)       !! circle_directions: weights (-)
     real(wp) :: sig2(3), sig0(3), d2(3), dd2(3, 3), scale, emax, p, kappa
     integer :: need, i, bad
     logical :: first
 
+    sig_start = sig
+    ddsdde = 0.0_wp
+    nsub = 0
     need = hmod_nstatv(par%ndir, par%ncoh)
     d2 = deps([1, 2, 4])
     emax = 0.0_wp
