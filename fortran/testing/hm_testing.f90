@@ -220,9 +220,9 @@ contains
     real(c_double), intent(in) :: props(:)            !! PROPS of the H-model, NCOH = 1
     real(c_double), intent(inout) :: statev(:, :)     !! STATEV (NSTATV, npt), of sound states
     real(c_double), intent(in) :: dstran(:, :)        !! DSTRAN (NTENS = 4 or 6, npt), tension +
-    real(c_double), intent(out) :: sig(:, :)          !! new stress (11, 22, 12; 3, npt), compression +
+    real(c_double), intent(out) :: sig(:, :)          !! new stress (11, 22, 12; 3, npt), compr. +
     real(c_double), intent(out) :: dd(:, :, :)        !! in-plane tangent (3, 3, npt)
-    integer, intent(out) :: status                    !! 0; -1: not the H-model without renewal; else a code met
+    integer, intent(out) :: status  !! 0; -1: not the H-model without renewal; else a code met
     type(hmod_params) :: par
     real(c_double), allocatable :: pnw(:, :)
     real(c_double) :: d2(3), info(4)

@@ -134,6 +134,10 @@ def _materials():
         ("hmodel-6", hmicro.HModel.paper_table2(ndir=36), 6),
         ("hmodel-renewal", hmicro.HModel.paper_table2(ndir=24, lambda_h=5.0), 4),
         ("microdir", hmicro.MicroDirectional.paper_table1(ndir=43, theta_e=32.0), 6),
+        # (no extinction cone, a fixed fabric: the batch's shared direction columns without
+        # the cone's, another rule)
+        ("microdir-nocone", hmicro.MicroDirectional.paper_table1(ndir=73, theta_e=0.0, lam=0.0),
+         6),
         ("elastic-6", hmicro.Elastic(E=50e6, nu=0.3, p0=100e3), 6),
         ("elastic-4", hmicro.Elastic(E=50e6, nu=0.3, p0=100e3), 4),
     ]

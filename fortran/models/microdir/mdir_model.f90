@@ -107,8 +107,11 @@ contains
   end subroutine mdir_update
 
   !> Many points with the same PROPS (hm_contract: update_batch): PROPS validated once, the work
-  !> arrays of the update (the state copy, the per-direction arrays) allocated once; every point
-  !> then as mdir_update makes it, bit for bit.
+  !> arrays of the update (the state copy, the per-direction arrays) allocated once, and their
+  !> part that depends on PROPS and the directions only (the rule, its Voigt rows, the cone's
+  !> ramp limits: mdir_physics:md_setup) made by the first point that reaches the update and
+  !> kept for the others; every point then as mdir_update makes it, bit for bit (the same code
+  !> makes those columns in a single call).
   pure subroutine mdir_update_batch(self, props, statev, sig, deps, ddsdde, nsub, status, info, &
                                     sig_start)
     class(mdir_material), intent(in) :: self               !! the model
@@ -126,6 +129,7 @@ contains
     integer, allocatable :: wia(:, :)
     real(wp) :: inf(4)
     integer :: i, stt, ierr
+    logical :: ready
 
     sig_start = sig
     ddsdde = 0.0_wp
@@ -139,10 +143,11 @@ contains
     allocate (st(mdir_nstatv(par%ndir)), stat=ierr)
     if (ierr == 0) allocate (wa(par%ndir, MDIR_WORK_COLS), stat=ierr)
     if (ierr == 0) allocate (wia(par%ndir, 3), stat=ierr)
+    ready = .false.
     do i = 1, size(status)
       if (ierr == 0) then
         call mdir_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
-                             status(i), info(:, i), sig_start(:, i), st, wa, wia)
+                             status(i), info(:, i), sig_start(:, i), st, wa, wia, ready)
       else
         call mdir_update_par(par, statev(:, i), sig(:, i), deps(:, i), ddsdde(:, :, i), nsub(i), &
                              status(i), info(:, i), sig_start(:, i))
@@ -153,7 +158,7 @@ contains
   !> mdir_update on validated parameters; with the work arrays of a batch (st: the state copy,
   !> at least mdir_nstatv entries; wa, wia: microdir_update's), else allocated here.
   pure subroutine mdir_update_par(par, statev, sig, deps, ddsdde, nsub, status, info, sig_start, &
-                                  st, wa, wia)
+                                  st, wa, wia, ready)
     type(mdir_params), intent(in) :: par     !! validated parameters
     real(wp), intent(inout) :: statev(:)     !! STATEV (see mdir_state)
     real(wp), intent(inout) :: sig(6)        !! stress, compression positive
@@ -166,6 +171,7 @@ contains
     real(wp), intent(inout), optional, contiguous :: st(:)     !! work: the state copy
     real(wp), intent(inout), optional, contiguous :: wa(:, :)  !! work of microdir_update
     integer, intent(inout), optional, contiguous :: wia(:, :)  !! work of microdir_update
+    logical, intent(inout), optional :: ready  !! wa holds md_setup's columns (microdir_update)
     real(wp), allocatable :: st0(:)
     real(wp) :: emax
     integer :: need, bad, ierr
@@ -187,7 +193,7 @@ contains
     end if
     if (present(st)) then
       call mdir_update_on(par, need, first, statev, sig, deps, ddsdde, nsub, status, info, &
-                          sig_start, st(1:need), wa, wia)
+                          sig_start, st(1:need), wa, wia, ready)
       return
     end if
     ! The update works on a copy of the state it needs (not of the whole STATEV: a host may pass
@@ -205,7 +211,7 @@ contains
   !> The update of a call that passed the checks, on the state copy st (need entries): the
   !> first call's initial state, the update, its finiteness check, then the commit.
   pure subroutine mdir_update_on(par, need, first, statev, sig, deps, ddsdde, nsub, status, info, &
-                                 sig_start, st, wa, wia)
+                                 sig_start, st, wa, wia, ready)
     type(mdir_params), intent(in) :: par     !! validated parameters
     integer, intent(in) :: need              !! STATEV entries of the model
     logical, intent(in) :: first             !! the state is to be built
@@ -220,6 +226,7 @@ contains
     real(wp), intent(inout) :: st(need)      !! work: the state copy
     real(wp), intent(inout), optional, contiguous :: wa(:, :)  !! work of microdir_update
     integer, intent(inout), optional, contiguous :: wia(:, :)  !! work of microdir_update
+    logical, intent(inout), optional :: ready  !! wa holds md_setup's columns (microdir_update)
     real(wp) :: sig0(6), sg(6), dd(6, 6)
 
     st = statev(1:need)
@@ -236,7 +243,7 @@ contains
       sig_start = sg
     end if
 
-    call microdir_update(par, deps, st, sg, dd, status, info, wa, wia)
+    call microdir_update(par, deps, st, sg, dd, status, info, wa, wia, ready)
     if (status /= HM_OK) return
     if (.not. (all(finite(sg)) .and. all(finite(dd)) .and. mdir_state_ok(st, par%ndir, par%mu) == 0)) then
       status = HM_ERR_NO_CONVERGENCE

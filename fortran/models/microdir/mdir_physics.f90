@@ -228,7 +228,7 @@ contains
   !> quantity a column: loops over the directions that vectorise), on the heap: they hold about
   !> 90 values a direction (210 KiB at NDIR = 295), and the stack of a host thread stays small
   !> (two allocations a call, negligible beside the per-direction work of this model).
-  pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info, wa, wia)
+  pure subroutine microdir_update(par, deps, statev, sig, ddsdde, status, info, wa, wia, ready)
     type(mdir_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(inout) :: statev(:)     !! state (see mdir_state)
@@ -240,16 +240,23 @@ contains
     !> points allocates them once), else allocated here
     real(wp), intent(inout), optional, contiguous :: wa(:, :)
     integer, intent(inout), optional, contiguous :: wia(:, :)
+    !> with wa: .true. if wa holds the columns of par that depend on PROPS and the directions
+    !> only (md_setup: an earlier call of a batch of points made them); set .true. on return
+    logical, intent(inout), optional :: ready
     real(wp), allocatable :: a(:, :)
     integer, allocatable :: ia(:, :)
     integer :: nd, ierr
+    logical :: rdy
 
     info = 0.0_wp
     sig = 0.0_wp
     ddsdde = 0.0_wp
     nd = par%ndir
     if (present(wa) .and. present(wia)) then
-      call md_work(par, deps, statev, sig, ddsdde, nd, wa, wia)
+      rdy = .false.
+      if (present(ready)) rdy = ready
+      call md_work(par, deps, statev, sig, ddsdde, nd, wa, wia, rdy)
+      if (present(ready)) ready = .true.
       status = HM_OK
       return
     end if
@@ -260,12 +267,12 @@ contains
       info(4) = 1.0_wp
       return
     end if
-    call md_work(par, deps, statev, sig, ddsdde, nd, a, ia)
+    call md_work(par, deps, statev, sig, ddsdde, nd, a, ia, .false.)
     status = HM_OK
   end subroutine microdir_update
 
   !> md_directions on the columns of the work arrays a, ia.
-  pure subroutine md_work(par, deps, statev, sig, ddsdde, nd, a, ia)
+  pure subroutine md_work(par, deps, statev, sig, ddsdde, nd, a, ia, ready)
     type(mdir_params), intent(in) :: par     !! parameters
     real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
     real(wp), intent(inout) :: statev(:)     !! state (see mdir_state)
@@ -274,7 +281,9 @@ contains
     integer, intent(in) :: nd                !! number of directions
     real(wp), intent(inout) :: a(nd, WA_COLS)  !! work space
     integer, intent(inout) :: ia(nd, 3)      !! work space
-    call md_directions(par, deps, statev, sig, ddsdde, nd, a(:, WA_RULE + 1:WA_RULE + 10), &
+    logical, intent(in) :: ready             !! a holds md_setup's columns already
+    call md_directions(par, deps, statev, sig, ddsdde, nd, ready, &
+                       a(:, WA_RULE + 1:WA_RULE + 10), &
                        a(:, WA_Q + 1:WA_Q + 18), a(:, WA_DV + 1:WA_DV + 3), &
                        a(:, WA_Z + 1:WA_Z + 3), a(:, WA_ZN + 1:WA_ZN + 3), &
                        a(:, WA_D + 1:WA_D + 3), a(:, WA_JAC + 1:WA_JAC + 5), &
@@ -285,64 +294,22 @@ contains
                        ia(:, 1), ia(:, 2), ia(:, 3))
   end subroutine md_work
 
-  !> The update of microdir_update on its work arrays (one direction a row; every argument
-  !> after nd is work space, in no particular state on entry).
-  pure subroutine md_directions(par, deps, statev, sig, ddsdde, nd, rule, q, dv, z, zn, d, jac, &
-                                jz, jx, jomx, om, jom, ef, ep, clo, chi, rdc, fr, dfdc, sg, reg, regn, &
-                                hasx)
+  !> What md_directions needs of PROPS and the direction set only: the rule, the Voigt rows
+  !> (voigt_rows, Eq. 4) and, with the cone, its ramp limits (cone_limits) and 1/(chi - clo).
+  !> Made by the first point of a batch (mdir_model: mdir_update_batch), kept by the others
+  !> (no point writes them): one copy of this code for both, so the same values.
+  pure subroutine md_setup(par, nd, rule, q, clo, chi, rdc)
     type(mdir_params), intent(in) :: par     !! parameters
-    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
-    real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
-    real(wp), intent(out) :: sig(6)          !! new stress, compression positive
-    real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
     integer, intent(in) :: nd                !! number of directions
     real(wp), intent(out) :: rule(nd, 10)    !! n, t1, t2, w (sphere_rule_columns) (-)
     real(wp), intent(out) :: q(nd, 18)       !! Voigt rows pn, pt1, pt2: q(k, 6 (a - 1) + i) (-)
-    real(wp), intent(out) :: dv(nd, 3)       !! (n.deps.n, t1.deps.n, t2.deps.n) of the call (-)
-    real(wp), intent(out) :: z(nd, 3)        !! state (gn, gt1, gt2) (stress)
-    real(wp), intent(out) :: zn(nd, 3)       !! state after the contact step (stress)
-    real(wp), intent(out) :: d(nd, 3)        !! increment of the contact step (-)
-    real(wp), intent(out) :: jac(nd, 5)      !! Jacobians of the contact step (contact_steps)
-    real(wp), intent(out) :: jz(nd, 7)       !! d z / d dv: (j11, j21, j31, j22, j32, j23, j33)
-                                             !! (j12 = j13 = 0: gn depends on dv_n only) (stress)
-    real(wp), intent(out) :: jx(3, 6, nd)    !! d z / d deps through the cone fraction, where
-                                             !! hasx (one direction after the other) (stress)
-    real(wp), intent(out) :: jomx(6, nd)     !! d omegar / d deps likewise (-)
-    real(wp), intent(out) :: om(nd)          !! relative density omegar (-)
-    real(wp), intent(out) :: jom(nd)         !! d omegar / d dv_n (d / d dv_t = 0) (-)
-    real(wp), intent(out) :: ef(nd)          !! exp(LAMBDA dv_n / NSUB) (-)
-    real(wp), intent(out) :: ep(nd)          !! the same for the fraction outside the cone (-)
-    real(wp), intent(out) :: clo(nd), chi(nd)  !! ramp limits of cone_fraction (-)
-    real(wp), intent(out) :: rdc(nd)         !! 1/(chi - clo) (0 when the ramp is empty) (-)
-    real(wp), intent(out) :: fr(nd)          !! fraction in the cone (-)
-    real(wp), intent(out) :: dfdc(nd)        !! its derivative by |n.a| (-)
-    real(wp), intent(out) :: sg(nd)          !! sign of n.a (-)
-    integer, intent(out) :: reg(nd)          !! regime (CONTACT_*)
-    integer, intent(out) :: regn(nd)         !! regime after the contact step
-    integer, intent(out) :: hasx(nd)         !! 1 where jx is set
-
-    type(contact_params) :: cp
-    logical :: has, anyx
-    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3)
-    real(wp) :: mmx(3, 6), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
-    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
-    real(wp) :: dl(6, 6), nx, ny, nz, tx, ty, tz, bx, by, bz, dvk, omk, en, et, flo, fhi, fon, fl, fd
-    real(wp) :: sacc(NL, 6), dacc(NL, 36), fw(NL)
-    real(wp) :: fo, g1, g2, g3, m11, m21, m31, m22, m32, m23, m33, c1, c2, c3
-    integer :: m, j, k, i, ign, it1, it2, iom, kk, l, lo
-
-    cp = contact_constants(par)
-    en = cp%en
-    et = cp%et
+    ! (clo, chi, rdc are set with the cone only)
+    real(wp), intent(inout) :: clo(nd), chi(nd)  !! ramp limits of cone_fraction (-)
+    real(wp), intent(inout) :: rdc(nd)       !! 1/(chi - clo) (0 when the ramp is empty) (-)
+    real(wp) :: nx, ny, nz, tx, ty, tz, bx, by, bz, f
+    integer :: k
     call sphere_rule_columns(nd, rule)
-    m = microdir_substeps(par, deps)
-    rm = 1.0_wp/real(m, wp)
-    ign = mdir_block_start(MDB_GN, nd) - 1
-    it1 = mdir_block_start(MDB_GT1, nd) - 1
-    it2 = mdir_block_start(MDB_GT2, nd) - 1
-    iom = mdir_block_start(MDB_OMEGA, nd) - 1
-
-    ! Voigt rows (voigt_rows), Eq. 4, the stored state
+    ! Voigt rows (voigt_rows), Eq. 4
     !GCC$ ivdep
     do k = 1, nd
       nx = rule(k, 1)
@@ -373,6 +340,76 @@ contains
       q(k, 17) = 0.5_wp*(bx*nz + bz*nx)
       q(k, 18) = 0.5_wp*(by*nz + bz*ny)
     end do
+    if (par%theta_e > 0.0_wp) then
+      call cone_limits(par%theta_e, rule(:, 10), clo, chi)
+      ! 1/(chi - clo), 0 for an empty ramp (chi = clo; chi - clo is in [0, 1]): no branch
+      do k = 1, nd
+        f = 0.5_wp - sign(0.5_wp, clo(k) - chi(k))
+        rdc(k) = f*(1.0_wp/((chi(k) - clo(k)) + (1.0_wp - f)))
+      end do
+    end if
+  end subroutine md_setup
+
+  !> The update of microdir_update on its work arrays (one direction a row; every argument
+  !> after ready is work space, in no particular state on entry, but rule, q, clo, chi and rdc,
+  !> which hold md_setup's values on entry when ready, else are made here by md_setup).
+  pure subroutine md_directions(par, deps, statev, sig, ddsdde, nd, ready, rule, q, dv, z, zn, d, &
+                                jac, jz, jx, jomx, om, jom, ef, ep, clo, chi, rdc, fr, dfdc, sg, &
+                                reg, regn, hasx)
+    type(mdir_params), intent(in) :: par     !! parameters
+    real(wp), intent(in) :: deps(6)          !! strain increment, compression positive
+    real(wp), intent(inout) :: statev(:)     !! state (see hm_state)
+    real(wp), intent(out) :: sig(6)          !! new stress, compression positive
+    real(wp), intent(out) :: ddsdde(6, 6)    !! d sig / d deps
+    integer, intent(in) :: nd                !! number of directions
+    logical, intent(in) :: ready             !! rule, q, clo, chi, rdc hold md_setup's values
+    real(wp), intent(inout) :: rule(nd, 10)  !! n, t1, t2, w (sphere_rule_columns) (-)
+    real(wp), intent(inout) :: q(nd, 18)     !! Voigt rows pn, pt1, pt2: q(k, 6 (a - 1) + i) (-)
+    real(wp), intent(out) :: dv(nd, 3)       !! (n.deps.n, t1.deps.n, t2.deps.n) of the call (-)
+    real(wp), intent(out) :: z(nd, 3)        !! state (gn, gt1, gt2) (stress)
+    real(wp), intent(out) :: zn(nd, 3)       !! state after the contact step (stress)
+    real(wp), intent(out) :: d(nd, 3)        !! increment of the contact step (-)
+    real(wp), intent(out) :: jac(nd, 5)      !! Jacobians of the contact step (contact_steps)
+    real(wp), intent(out) :: jz(nd, 7)       !! d z / d dv: (j11, j21, j31, j22, j32, j23, j33)
+                                             !! (j12 = j13 = 0: gn depends on dv_n only) (stress)
+    real(wp), intent(out) :: jx(3, 6, nd)    !! d z / d deps through the cone fraction, where
+                                             !! hasx (one direction after the other) (stress)
+    real(wp), intent(out) :: jomx(6, nd)     !! d omegar / d deps likewise (-)
+    real(wp), intent(out) :: om(nd)          !! relative density omegar (-)
+    real(wp), intent(out) :: jom(nd)         !! d omegar / d dv_n (d / d dv_t = 0) (-)
+    real(wp), intent(out) :: ef(nd)          !! exp(LAMBDA dv_n / NSUB) (-)
+    real(wp), intent(out) :: ep(nd)          !! the same for the fraction outside the cone (-)
+    real(wp), intent(inout) :: clo(nd), chi(nd)  !! ramp limits of cone_fraction (-)
+    real(wp), intent(inout) :: rdc(nd)       !! 1/(chi - clo) (0 when the ramp is empty) (-)
+    real(wp), intent(out) :: fr(nd)          !! fraction in the cone (-)
+    real(wp), intent(out) :: dfdc(nd)        !! its derivative by |n.a| (-)
+    real(wp), intent(out) :: sg(nd)          !! sign of n.a (-)
+    integer, intent(out) :: reg(nd)          !! regime (CONTACT_*)
+    integer, intent(out) :: regn(nd)         !! regime after the contact step
+    integer, intent(out) :: hasx(nd)         !! 1 where jx is set
+
+    type(contact_params) :: cp
+    logical :: has, anyx
+    real(wp) :: eps(6), axis(3), rm, dzdz(3, 3), dzdv(3, 3), gp(3)
+    real(wp) :: mmx(3, 6), wk, nslide, nopen, ncone, ncont, c, f, df, e, a1, t, ac
+    real(wp) :: lam(3), v(3, 3), av(6, 2), gf(6), qv(6, 3), dvx(3, 6), t36(3, 6), t6(6)
+    real(wp) :: dl(6, 6), dvk, omk, en, et, flo, fhi, fon, fl, fd
+    real(wp) :: sacc(NL, 6), dacc(NL, 36), fw(NL)
+    real(wp) :: fo, g1, g2, g3, m11, m21, m31, m22, m32, m23, m33, c1, c2, c3
+    integer :: m, j, k, i, ign, it1, it2, iom, kk, l, lo
+
+    cp = contact_constants(par)
+    en = cp%en
+    et = cp%et
+    if (.not. ready) call md_setup(par, nd, rule, q, clo, chi, rdc)
+    m = microdir_substeps(par, deps)
+    rm = 1.0_wp/real(m, wp)
+    ign = mdir_block_start(MDB_GN, nd) - 1
+    it1 = mdir_block_start(MDB_GT1, nd) - 1
+    it2 = mdir_block_start(MDB_GT2, nd) - 1
+    iom = mdir_block_start(MDB_OMEGA, nd) - 1
+
+    ! the stored state
     do j = 1, 3
       !GCC$ ivdep
       do k = 1, nd
@@ -404,14 +441,6 @@ contains
       !GCC$ novector
       do k = 1, nd
         ef(k) = exp(par%lambda*dv(k, 1)*rm)
-      end do
-    end if
-    if (par%theta_e > 0.0_wp) then
-      call cone_limits(par%theta_e, rule(:, 10), clo, chi)
-      ! 1/(chi - clo), 0 for an empty ramp (chi = clo; chi - clo is in [0, 1]): no branch
-      do k = 1, nd
-        f = 0.5_wp - sign(0.5_wp, clo(k) - chi(k))
-        rdc(k) = f*(1.0_wp/((chi(k) - clo(k)) + (1.0_wp - f)))
       end do
     end if
     axis = statev(MDS_AXIS:MDS_AXIS + 2)
