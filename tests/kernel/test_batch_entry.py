@@ -212,6 +212,29 @@ def test_core_floor_is_the_update_of_single_calls(ndir, ntens):
                                          np.asfortranarray(np.zeros((4, 2))))
     assert status == -1 and not sv0.any()
 
+
+def test_microdir_batch_whose_first_points_are_refused():
+    """The microdirectional batch fills its direction columns at the first point that reaches
+    the update and keeps them: with the first points refused before the update (a NaN
+    increment, one above DE_MAX, a corrupt state) and the next one a first call, every point
+    is still bit-identical to its single call."""
+    rng = np.random.default_rng(21)
+    mat = hmicro.MicroDirectional.paper_table1(ndir=43, theta_e=32.0)
+    stress, statev, dstran, _ = _mixed_points(mat, 6, 48, rng)
+    dstran[1, 0] = np.nan
+    dstran[0, 1] = -2.0
+    statev[statev.shape[0] - 2, 2] = np.nan
+    statev[:, 3] = 0.0                  # a first call, from P0
+    stress[:, 3] = 0.0
+    dstran[:, 3] = dstran[:, 4]
+    props = np.ascontiguousarray(mat.props)
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+                                                                           dstran, props)
+    assert list(bstat[:4]) == [10, 11, 28, 0]
+    assert np.array_equal(bstat, sstat)
+    for b, s in ((bst, sst), (bsv, ssv), (bdd, sdd)):
+        assert np.array_equal(b.view(np.uint64), s.view(np.uint64))
+
 def test_batch_refused_as_a_whole():
     """What all points share is checked once: PROPS out of range, or a stress layout the
     kernel does not take, refuses every point with the status of its single call, each
