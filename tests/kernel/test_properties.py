@@ -225,7 +225,8 @@ def corrupt_and_check(props, ntens, ncorrupt, data):
         return
     for _ in range(ncorrupt):
         i = data.draw(st.integers(0, nst - 1))
-        statev[i] = data.draw(odd([statev[i]*-1, statev[i]*1.5, 0.5, 2.0]))
+        with np.errstate(over="ignore"):   # (1.5 times an entry already corrupted to a huge one)
+            statev[i] = data.draw(odd([statev[i]*-1, statev[i]*1.5, 0.5, 2.0]))
     d = np.array([-1e-4, 3e-5, 1e-5, 2e-5, 0.0, 1e-5])[:ntens]
     if ntens == 4:
         d[2] = 0.0
