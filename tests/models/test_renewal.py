@@ -288,6 +288,29 @@ def test_packing_void_ratio_is_kinematic():
     assert e0 == pytest.approx(0.4989, abs=1e-4)
 
 
+@pytest.mark.parametrize("rule, value, refused", [(1, 1e300, True), (5, 10.5, True),
+                                                   (1, -1.0, True), (1, 9.5, False),
+                                                   (0, 1e300, False)])
+def test_packing_void_ratio_out_of_range_is_refused(rule, value, refused):
+    """The packing rules read STATEV 4 as the packing's void ratio (births at its density): a
+    corrupt value above 10 (or not above -1) is refused as a corrupt state, STRESS and STATEV
+    untouched and the entry named, instead of births at the bound of the birth angle. Without
+    a packing rule STATEV 4 is an output and only its lower bound is checked."""
+    mat = renewal(alpha_birth=0.0 if rule & 1 else 51.0, renew_rule=rule)
+    point = loaded(mat, 20)
+    statev = point.statev.copy()
+    statev[3] = value
+    stress = point.stress.copy()
+    s, stv, status, info = _call(mat.props, stress, statev, np.array([-1e-4, 0, 0, 0]))
+    if refused:
+        assert status != 0 and K.status_info(status)[0] == "STATE"
+        assert np.array_equal(s, stress) and np.array_equal(stv, statev)
+        msg = K.message(status, info, mat.props)
+        assert "VOID_RATIO" in msg and "<= 10" in msg, msg
+    else:
+        assert status == 0
+
+
 @pytest.mark.parametrize("rule", [1, 2, 3, 5, 7])
 def test_tangent_with_renew_rule(rule):
     """DDSDDE equals a central finite difference of the update (h = 1e-8, 1e-6 relative) with

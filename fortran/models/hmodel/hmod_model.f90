@@ -15,8 +15,10 @@ module hmod_model
                        state_message, state_entry
   use hm_contract, only: material_model, model_info
   use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
-                        hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG
-  use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE
+                        hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG, &
+                        RENEW_PACKING
+  use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE, &
+                        HS_VOID
   use hmod_physics, only: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_substeps, &
                           isotropic_ratio
   use hm_circle, only: circle_directions
@@ -35,8 +37,15 @@ module hmod_model
 
   !> The invariants hmod_state_ok checks, for the message of a corrupt state.
   character(len=*), parameter :: INVARIANTS = 'COSA^2 + SINA^2 = 1, SINA > 0, L1 > 0, L2 > 0, '// &
-       'branch lengths above 0.1 of 2 RG, |T1| <= tan(PHI_G) KN 2 RG, VOID_RATIO > -1, '// &
-       'fractions in [0, 1]'
+       'branch lengths above 0.1 of 2 RG, |T1| <= tan(PHI_G) KN 2 RG, VOID_RATIO > -1 '// &
+       '(and <= 10 with RENEW_RULE 1, 3, 5, 7), fractions in [0, 1]'
+
+  !> Largest packing void ratio (STATEV 4) a state read by the packing rules may hold [choice:
+  !> (1 + e) = (1 + e0) exp(-eps_v) with e0 <= 0.654 (the loosest isotropic packing of Eq. 24)
+  !> reaches 11 only after a volumetric strain of -1.9, a sample 6.6 times its volume, no
+  !> granular state; a larger value is a corrupt state, not a loose sand, and would be read as
+  !> births at the bound of the birth angle without notice]
+  real(wp), parameter :: VOID_MAX_PACKING = 10.0_wp
 
   !> The H-microdirectional model (hm_contract).
   type, extends(material_model), public :: hmod_material
@@ -234,6 +243,11 @@ contains
       bad = hmod_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
                             0.1_wp*par%d0, par%ncoh)
       !</check-cost>
+      ! the packing rules read STATEV 4 as the packing's void ratio (births at its density):
+      ! at most VOID_MAX_PACKING
+      if (bad == 0 .and. iand(par%renew_rule, RENEW_PACKING) /= 0) then
+        if (.not. statev(HS_VOID) <= VOID_MAX_PACKING) bad = HS_VOID
+      end if
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]

@@ -596,8 +596,9 @@ contains
     l1bl = 0.0_wp
     l2bl = 0.0_wp
     vbl = 0.0_wp
-    if (iand(par%renew_rule, RENEW_LOADED) /= 0) &
+    if (iand(par%renew_rule, RENEW_LOADED) /= 0) then
       call loaded_birth(par, hp, pb, eb, cb, sb, tbl, l1bl, l2bl, vbl, loaded)
+    end if
 
     ! The hexagons with weight, solved in place (no packing) on the runs of consecutive
     ! hexagons with weight in the state's order (cohort by cohort, direction by direction): a
