@@ -90,6 +90,15 @@ void hmicro_update_batch(int npt, int ntens, int nstatv, int nprops, double *str
                          double *statev, double *ddsdde, const double *dstran,
                          const double *props, int *status);
 
+/*
+ * hmicro_update_batch with what hmicro_update returns besides: nsub[npt] and info[npt][4] of
+ * every point, so that a refused point can be reported with hmicro_message(status[i],
+ * &info[4*i], ...) without calling again. Bit for bit the same stress, state and tangent.
+ */
+void hmicro_update_batch_info(int npt, int ntens, int nstatv, int nprops, double *stress,
+                              double *statev, double *ddsdde, const double *dstran,
+                              const double *props, int *nsub, int *status, double *info);
+
 /* Validate PROPS; nstatv = state variables needed (*DEPVAR), 0 with status != 0 if invalid. */
 void hmicro_nstatv(const double *props, int nprops, int *nstatv, int *status);
 

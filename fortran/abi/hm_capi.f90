@@ -30,6 +30,32 @@ subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdd
   call umat_core_batch(stress, statev, ddsdde, dstran, props, 3, ntens - 3, status)
 end subroutine hmicro_update_batch
 
+!> hmicro_update_batch with each point's sub-increments and message details as well (what
+!> hmicro_update returns for it: nsub(npt), info(4, npt), a point's info right after its
+!> previous one), so that a host can report a refused point with hmicro_message without
+!> calling it again.
+subroutine hmicro_update_batch_info(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
+                                    props, nsub, status, info) &
+    bind(C, name='hmicro_update_batch_info')
+  use, intrinsic :: iso_c_binding, only: c_int, c_double
+  use hm_umat, only: umat_core_batch
+  implicit none
+  integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
+  real(c_double), intent(inout) :: stress(ntens, npt)          !! STRESS per point, tension +
+  real(c_double), intent(inout) :: statev(nstatv, npt)         !! STATEV per point
+  real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)     !! DDSDDE per point
+  real(c_double), intent(in) :: dstran(ntens, npt)             !! DSTRAN per point
+  real(c_double), intent(in) :: props(nprops)                  !! PROPS, shared by all points
+  integer(c_int), intent(out) :: nsub(npt)                     !! sub-increments per point
+  integer(c_int), intent(out) :: status(npt)                   !! HM_OK = 0 or HM_ERR_* per point
+  real(c_double), intent(out) :: info(4, npt)                  !! message details per point
+
+  if (npt < 1) return
+  ! (c_int is the default integer kind here, as hmicro_update_batch takes it: no copies, no
+  ! npt-sized temporaries on the stack)
+  call umat_core_batch(stress, statev, ddsdde, dstran, props, 3, ntens - 3, status, nsub, info)
+end subroutine hmicro_update_batch_info
+
 !> One point with the status and message details returned instead of printed: the
 !> building block for hosts that manage cutbacks themselves. nsub and info(4) as in umat_core.
 subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &

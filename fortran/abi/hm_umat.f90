@@ -79,7 +79,8 @@ contains
   !> material_update_batch), which validates PROPS once and lets the model share what does not
   !> change between the points. One point, or no memory for the work arrays: umat_core point
   !> by point.
-  pure subroutine umat_core_batch(stress, statev, ddsdde, dstran, props, ndi, nshr, status)
+  pure subroutine umat_core_batch(stress, statev, ddsdde, dstran, props, ndi, nshr, status, &
+                                  nsub_out, info_out)
     real(wp), intent(inout), contiguous :: stress(:, :)      !! STRESS (NTENS, npt), tension +
     real(wp), intent(inout), contiguous :: statev(:, :)      !! STATEV (NSTATV, npt)
     real(wp), intent(out), contiguous :: ddsdde(:, :, :)     !! DDSDDE (NTENS, NTENS, npt)
@@ -87,6 +88,9 @@ contains
     real(wp), intent(in) :: props(:)                         !! PROPS, shared by all points
     integer, intent(in) :: ndi, nshr                         !! direct and shear components
     integer, intent(out) :: status(:)                        !! HM_OK or HM_ERR_*, per point
+    !> sub-increments used and the details for the message, per point (as umat_core's)
+    integer, intent(out), optional :: nsub_out(:)
+    real(wp), intent(out), optional :: info_out(:, :)
     real(wp), allocatable :: sig(:, :), deps(:, :), dd(:, :, :), info(:, :), sig0(:, :)
     integer, allocatable :: nsub(:)
     real(wp) :: inf(4)
@@ -102,6 +106,9 @@ contains
       do i = 1, npt
         status(i) = HM_ERR_NTENS
         call identity(ddsdde(:, :, i))
+        if (present(nsub_out)) nsub_out(i) = 0
+        if (present(info_out)) info_out(:, i) = [real(ntens, wp), real(ndi, wp), &
+                                                 real(nshr, wp), 0.0_wp]
       end do
       return
     end if
@@ -117,6 +124,8 @@ contains
       do i = 1, npt
         call umat_core(stress(:, i), statev(:, i), ddsdde(:, :, i), dstran(:, i), props, ndi, &
                        nshr, ns, status(i), inf)
+        if (present(nsub_out)) nsub_out(i) = ns
+        if (present(info_out)) info_out(:, i) = inf
       end do
       return
     end if
@@ -131,6 +140,8 @@ contains
     end do
     ! 3. material
     call material_update_batch(props, statev, sig, deps, dd, nsub, status, info, sig0)
+    if (present(nsub_out)) nsub_out(1:npt) = nsub
+    if (present(info_out)) info_out(:, 1:npt) = info
     ! 4. back to the FE convention
     do i = 1, npt
       if (status(i) /= HM_OK) then

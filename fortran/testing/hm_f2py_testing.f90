@@ -222,7 +222,7 @@ end subroutine hm_core_points
 !> The same points through one hmicro_update_batch call and through single hmicro_update calls
 !> (hm_testing:batch_compare), for a test to hold them bit for bit.
 subroutine hm_batch_compare(stress, statev, dstran, props, ntens, nstatv, nprops, npt, bst, bsv, &
-                            bdd, bstat, sst, ssv, sdd, sstat)
+                            bdd, bstat, sst, ssv, sdd, sstat, bad)
   use hm_kinds, only: wp
   use hm_testing, only: batch_compare
   implicit none
@@ -232,5 +232,7 @@ subroutine hm_batch_compare(stress, statev, dstran, props, ntens, nstatv, nprops
   real(wp), intent(out) :: bst(ntens, npt), bsv(nstatv, npt), bdd(ntens, ntens, npt)
   real(wp), intent(out) :: sst(ntens, npt), ssv(nstatv, npt), sdd(ntens, ntens, npt)
   integer, intent(out) :: bstat(npt), sstat(npt)
-  call batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, sstat)
+  integer, intent(out) :: bad    !! 0: hmicro_update_batch_info as the batch and single calls
+  call batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, sstat, &
+                     bad)
 end subroutine hm_batch_compare

@@ -158,10 +158,24 @@ contains
   end subroutine bench_points
 
   !> The same npt points (stress(:, j), statev(:, j), increment dstran(:, j)) updated by one
-  !> hmicro_update_batch call and by npt hmicro_update calls: results b* and s*.
+  !> hmicro_update_batch call and by npt hmicro_update calls: results b* and s*; then by one
+  !> hmicro_update_batch_info call: its results must equal the batch's, and its nsub and
+  !> info those of the single calls (bad = 0, else the first point that differs).
   subroutine batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, &
-                           sstat)
+                           sstat, bad)
     interface
+      subroutine hmicro_update_batch_info(npt, ntens, nstatv, nprops, stress, statev, ddsdde, &
+                                          dstran, props, nsub, status, info) &
+          bind(C, name='hmicro_update_batch_info')
+        import :: c_int, c_double
+        implicit none
+        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
+        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
+        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
+        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
+        integer(c_int), intent(out) :: nsub(npt), status(npt)
+        real(c_double), intent(out) :: info(4, npt)
+      end subroutine hmicro_update_batch_info
       subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
                                      props, status) bind(C, name='hmicro_update_batch')
         import :: c_int, c_double
@@ -188,8 +202,12 @@ contains
     real(c_double), intent(in) :: dstran(:, :), props(:)       !! increments, PROPS
     real(c_double), intent(out) :: bst(:, :), bsv(:, :), bdd(:, :, :), sst(:, :), ssv(:, :), sdd(:, :, :)
     integer, intent(out) :: bstat(:), sstat(:)                 !! status per point
-    integer(c_int) :: ist(size(stress, 2)), nsub, s1
-    real(c_double) :: info(4)
+    integer, intent(out) :: bad                                !! 0, or the first point whose
+                                                               !! batch_info results differ
+    integer(c_int) :: ist(size(stress, 2)), nsub, s1, ins(size(stress, 2)), jst(size(stress, 2))
+    real(c_double) :: info(4), binfo(4, size(stress, 2))
+    real(c_double) :: cst(size(stress, 1), size(stress, 2)), csv(size(statev, 1), size(stress, 2))
+    real(c_double) :: cdd(size(stress, 1), size(stress, 1), size(stress, 2))
     integer :: j, npt, ntens, nstatv
     ntens = size(stress, 1)
     npt = size(stress, 2)
@@ -201,10 +219,25 @@ contains
     bstat = ist
     sst = stress
     ssv = statev
+    cst = stress
+    csv = statev
+    call hmicro_update_batch_info(int(npt, c_int), int(ntens, c_int), int(nstatv, c_int), &
+                                  int(size(props), c_int), cst, csv, cdd, dstran, props, ins, &
+                                  jst, binfo)
+    bad = 0
     do j = 1, npt
       call hmicro_update(int(ntens, c_int), int(nstatv, c_int), int(size(props), c_int), &
                          sst(:, j), ssv(:, j), sdd(:, :, j), dstran(:, j), props, nsub, s1, info)
       sstat(j) = s1
+      if (bad == 0) then
+        ! (bit for bit: transfer to integers, so that NaN == NaN and -0 /= +0)
+        if (jst(j) /= s1 .or. ins(j) /= nsub .or. &
+            any(transfer(binfo(:, j), 1_int64, 4) /= transfer(info, 1_int64, 4)) .or. &
+            any(transfer(cst(:, j), 1_int64, ntens) /= transfer(bst(:, j), 1_int64, ntens)) .or. &
+            any(transfer(csv(:, j), 1_int64, nstatv) /= transfer(bsv(:, j), 1_int64, nstatv)) .or. &
+            any(transfer(cdd(:, :, j), 1_int64, ntens*ntens) /= &
+                transfer(bdd(:, :, j), 1_int64, ntens*ntens))) bad = j
+      end if
     end do
   end subroutine batch_compare
 

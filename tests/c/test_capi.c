@@ -6,8 +6,9 @@
  *   then per point its initial stress[ntens], then per step and point dstran[ntens].
  * Output, one line per step: for every point, the stress from hmicro_update_batch; then for
  *   point 0 the stress from hmicro_umat (the full UMAT argument list) on its own copy.
- * Last line: "nstatv_needed N" from hmicro_nstatv, and "too_few: <message>" for a call with
- *   one state variable too few.
+ * Last lines: "nstatv_needed N" from hmicro_nstatv, "too_few: <message>" for a call with
+ *   one state variable too few, and "too_few_batch p status nsub: <message>" for every point of
+ *   the same through hmicro_update_batch_info.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -85,6 +86,23 @@ int main(int argc, char **argv) {
         hmicro_status_name(st2, name, sizeof name, &rec);
         printf("too_few %d %s %d: %s\n", st2, name, rec, msg);
         free(sv);
+    }
+    {   /* the same through hmicro_update_batch_info, every point: each point's message from
+           its own info, without a second call */
+        double *s = alloc((size_t)npt*ntens), *sv = alloc((size_t)npt*(need - 1));
+        double *dd = alloc((size_t)npt*ntens*ntens), *de = alloc((size_t)npt*ntens);
+        double *inf = alloc((size_t)npt*4);
+        int *ns = calloc(npt, sizeof(int)), *stb = calloc(npt, sizeof(int));
+        if (!ns || !stb) return 2;
+        memcpy(s, stress, (size_t)npt*ntens*sizeof(double));
+        hmicro_update_batch_info(npt, ntens, need - 1, nprops, s, sv, dd, de, props, ns, stb,
+                                 inf);
+        for (int p = 0; p < npt; p++) {
+            char msg[HMICRO_MSG_LEN + 1];
+            hmicro_message(stb[p], &inf[4*p], props, nprops, msg, sizeof msg);
+            printf("too_few_batch %d %d %d: %s\n", p, stb[p], ns[p], msg);
+        }
+        free(s); free(sv); free(dd); free(de); free(inf); free(ns); free(stb);
     }
     return 0;
 }

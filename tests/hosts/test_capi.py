@@ -91,3 +91,9 @@ def test_c_batch_and_umat_reproduce_material_point(capi_exe, ntens):
     assert tail[0].split() == ["nstatv_needed", str(mat.nstatv), "0"]
     assert tail[1].startswith("too_few 23 NSTATV 0:")
     assert f"NSTATV = {mat.nstatv - 1}" in tail[1] and "*DEPVAR" in tail[1]
+    # hmicro_update_batch_info: every point's own message, that of its single call
+    single = tail[1].split(":", 1)[1]
+    batch = [t for t in tail if t.startswith("too_few_batch ")]
+    assert len(batch) == 3
+    for p, t in enumerate(batch):
+        assert t.startswith(f"too_few_batch {p} 23 0:") and t.split(":", 1)[1] == single, t

@@ -10,6 +10,16 @@ from conftest import drained_biaxial_states, loaded_point, load_testing_module
 _testing = load_testing_module()
 
 
+def _compare(stress, statev, dstran, props):
+    """hm_testing:batch_compare: the batch's and the single calls' results (b*, s*); and
+    hmicro_update_batch_info held to both on the way: its stress, STATEV, DDSDDE and status
+    those of the batch, its nsub and info (the message details) those of the single calls,
+    bit for bit, at every point."""
+    *out, bad = _testing.hm_batch_compare(stress, statev, dstran, props)
+    assert bad == 0, f"hmicro_update_batch_info differs at point {bad - 1}"
+    return out
+
+
 def points(mat, ntens, npt, rng):
     """npt copies of a loaded point with different increments, a few of them refused."""
     if ntens == 4:
@@ -42,7 +52,7 @@ def test_batch_is_bit_identical_to_single_calls(model):
     else:
         mat, ntens = hmicro.MicroDirectional.paper_table1(ndir=43, theta_e=32.0), 6
     stress, statev, dstran, props = points(mat, ntens, 64, rng)
-    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _compare(stress, statev,
                                                                            dstran, props)
     assert np.array_equal(bstat, sstat)
     refused = np.flatnonzero(bstat != 0)
@@ -152,7 +162,7 @@ def test_batch_of_different_states_is_bit_identical(name, mat, ntens):
     rng = np.random.default_rng(7)
     stress, statev, dstran, refused = _mixed_points(mat, ntens, 96, rng)
     props = np.ascontiguousarray(mat.props)
-    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _compare(stress, statev,
                                                                            dstran, props)
     assert np.array_equal(bstat, sstat)
     for b, s in ((bst, sst), (bsv, ssv), (bdd, sdd)):
@@ -192,7 +202,7 @@ def test_core_floor_is_the_update_of_single_calls(ndir, ntens):
     dstran[:, [4, 30]] *= 1.5e-2/np.max(np.abs(dstran[:, [4, 30]]), axis=0)  # two sub-steps
     dstran = np.asfortranarray(dstran)
     props = np.ascontiguousarray(mat.props)
-    *_, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev, dstran, props)
+    *_, sst, ssv, sdd, sstat = _compare(stress, statev, dstran, props)
     assert np.all(sstat == 0)
     assert np.all(ssv[6, [4, 30]] == 2.0)                # HS_NSUB: the two-sub-step points
     csv = statev.copy(order="F")
@@ -228,7 +238,7 @@ def test_microdir_batch_whose_first_points_are_refused():
     stress[:, 3] = 0.0
     dstran[:, 3] = dstran[:, 4]
     props = np.ascontiguousarray(mat.props)
-    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _compare(stress, statev,
                                                                            dstran, props)
     assert list(bstat[:4]) == [10, 11, 28, 0]
     assert np.array_equal(bstat, sstat)
@@ -244,13 +254,13 @@ def test_batch_refused_as_a_whole():
     stress, statev, dstran, _ = _mixed_points(mat, 4, 48, rng)
     props = np.ascontiguousarray(mat.props).copy()
     props[1] = -1.0                                  # KN <= 0
-    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _testing.hm_batch_compare(stress, statev,
+    bst, bsv, bdd, bstat, sst, ssv, sdd, sstat = _compare(stress, statev,
                                                                            dstran, props)
     assert np.all(bstat == 22) and np.array_equal(bstat, sstat)
     assert np.array_equal(bst, stress) and np.array_equal(bsv, statev, equal_nan=True)
     assert np.array_equal(bdd, sdd)
     five = np.asfortranarray(np.zeros((5, 48)))     # NTENS = 5: no layout the kernel takes
-    out = _testing.hm_batch_compare(five, statev, five, np.ascontiguousarray(mat.props))
+    out = _compare(five, statev, five, np.ascontiguousarray(mat.props))
     assert np.all(out[3] == 24) and np.array_equal(out[3], out[7])
     assert np.array_equal(out[2], out[6])
 
