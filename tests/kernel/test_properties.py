@@ -129,7 +129,12 @@ def forces_admissible(props, statev, model):
         theta, alpha, n1, t1, n2, d1, d2, reg, e, status = _kernel.hm_fabric(props, statev, ndir)
         assert status == 0
         kn, rg = props[1], props[5]
-        tol = 4*kn*2*rg*np.finfo(float).eps + 1e-9*np.abs(n1)
+        # N1 = kn (2 rg - d1) is read back from the stored lengths (d1 = L2/(2 SINA)): its
+        # round-off is a few kn 2 rg eps, absolute (the overlap is a difference of nearly equal
+        # lengths), and it enters the Coulomb bound times tan(phi_g) (at PHI_G = 81.6 deg,
+        # overlaps of 5e-7 of 2 rg: |T1| - tan(phi_g) N1 = 2.8e-9 N on a sliding contact,
+        # 4e-10 relative, within 4 (1 + tan(phi_g)) kn 2 rg eps = 1.3e-8 N)
+        tol = 4*(1.0 + mu)*kn*2*rg*np.finfo(float).eps + 1e-9*np.abs(n1)
         assert np.all(n1 >= 0) and np.all(n2 >= 0)
         assert np.all(np.abs(t1) <= mu*n1 + tol)
         # equilibrium of side grain 2 along n (Eq. 14), with N2 = 0 where contact 2 is open
@@ -201,6 +206,11 @@ ISSUE_PROPS = np.array([1.0, 1e6, 5e5, 45.0, 32.0, 1e-3, 36.0, 200e3, 0.0, 0.0])
 @given(props=hmodel_props(), incs=paths(4))
 @example(props=ISSUE_PROPS, incs=[np.array([2e-4, -1e-4, 0.0, 0.0])]*60)
 @example(props=ISSUE_PROPS, incs=[np.array([1e-3, 0.0, 0.0, 0.0])]*20)
+# found by hypothesis: a steep friction angle, stiff contacts, tiny overlaps (the round-off of
+# N1 read back from the state, times tan(phi_g), in the Coulomb check)
+@example(props=np.array([1.0, 238649245.0, 1000.0, 81.625, 5.4, 0.004042237915294357, 13.0,
+                         976841.0, 0.0, 0.0]),
+         incs=[np.zeros(4), np.array([1e-5, 0.0, 0.0, 1e-5]), np.zeros(4)])
 def test_hmodel_random_props_and_paths(props, incs):
     drive(props, 4, incs)
 
