@@ -437,9 +437,9 @@ contains
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, no force). The tangent includes
   !> the derivatives of the weights with respect to deps_nn. The birth then enters the stored
-  !> state by merge_birth (after the stress: the stress and tangent returned are those of the
-  !> unmerged population [choice: the merge moves the Love sum by O(increment), see
-  !> docs/critical_state.md#cohorts]).
+  !> state by the merge rule (merge_listed; after the stress: the stress and tangent returned
+  !> are those of the unmerged population [choice: the merge moves the Love sum by
+  !> O(increment), see docs/critical_state.md#cohorts]).
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
@@ -526,7 +526,7 @@ contains
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
-    integer :: ia, ib
+    integer :: ia, ib, nm
     logical :: ok
 
     info = 0.0_wp
@@ -812,11 +812,48 @@ contains
     end do
     ddsdde = ddsdde*rv
 
-    ! the births enter the stored state
+    ! the births enter the stored state: the merge rule (merge_listed), in two stages over the
+    ! directions (each direction's merges in the rule's order), the full merges of each stage
+    ! packed and done by merge_hex_batch [choice: vectorised, the divisions of about 40 merges a
+    ! call at 10 % axial strain no longer one by one; the same operations per merge, so the
+    ! results do not change]. fl, no longer needed, lists the directions of the full merges.
+    ! 1. an open cohort 2 joins cohort 3 (copied into an empty one), or swaps with a closed one
+    nm = 0
     do k = 1, n
-      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, opn, cn, sn, tn, &
-                                           l1n, l2n, wn)
+      if (.not. wb(k) > 0.0_wp) cycle
+      h = n + k
+      if (.not. (wn(h) > 0.0_wp .and. opn(h))) cycle
+      j = h + n
+      if (wn(j) == 0.0_wp) then
+        cn(j) = cn(h); sn(j) = sn(h); tn(j) = tn(h)
+        l1n(j) = l1n(h); l2n(j) = l2n(h); wn(j) = wn(h)
+        wn(h) = 0.0_wp
+      else if (opn(j)) then
+        nm = nm + 1
+        fl(nm) = k
+      else
+        c = cn(h); s = sn(h); t = tn(h); l1 = l1n(h); l2 = l2n(h); x = wn(h)
+        cn(h) = cn(j); sn(h) = sn(j); tn(h) = tn(j)
+        l1n(h) = l1n(j); l2n(h) = l2n(j); wn(h) = wn(j)
+        cn(j) = c; sn(j) = s; tn(j) = t
+        l1n(j) = l1; l2n(j) = l2; wn(j) = x
+      end if
     end do
+    call merge_listed(nm, fl, n, 2*n, .false., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, l2n, wn)
+    ! 2. the births join cohort 2 (or fill it, when empty)
+    nm = 0
+    do k = 1, n
+      if (.not. wb(k) > 0.0_wp) cycle
+      h = n + k
+      if (wn(h) == 0.0_wp) then
+        cn(h) = cb; sn(h) = sb; tn(h) = 0.0_wp
+        l1n(h) = l1b; l2n(h) = l2b; wn(h) = wb(k)
+      else
+        nm = nm + 1
+        fl(nm) = k
+      end if
+    end do
+    call merge_listed(nm, fl, 0, n, .true., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, l2n, wn)
 
     ! (the six blocks summed hexagon by hexagon first, into fh, no longer needed; then four
     ! independent partial sums: both loops vectorise)
@@ -1036,7 +1073,7 @@ contains
     sb = sin(a)
   end subroutine birth_angle
 
-  !> The births of weight wb along direction k enter the stored state. Three cohorts per
+  !> The births enter the stored state (renew_core, in two stages). Three cohorts per
   !> direction [choice, docs/critical_state.md#cohorts]: 1 the initial population, 2 the renewed
   !> hexagons that carry force, 3 the renewed hexagons that have opened (carry nothing). The
   !> merge rule when full [choice: never average a closed hexagon with an open one, since the
@@ -1049,36 +1086,125 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  pure subroutine merge_birth(par, k, wb, cb, sb, opn, cn, sn, tn, l1n, l2n, wn)
-    type(hmod_params), intent(in) :: par     !! parameters
-    integer, intent(in) :: k               !! direction
-    real(wp), intent(in) :: wb             !! weight of the births (-)
-    real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
-    logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
+  !>
+  !> The full merges of one stage of renew_core (both weights positive), listed by direction
+  !> ks(1:nm): hexagon a = ha + k into b = hb + k, or (birth) the births of weight wbk(k)
+  !> (cos cb, sin sb, T1 = 0, lengths l1b, l2b) into b. Packed by CHUNK and done by
+  !> merge_hex_batch; the few it cannot take (a large angle difference) by merge_hex. After a
+  !> merge of a (not a birth) into b, a is empty.
+  pure subroutine merge_listed(nm, ks, ha, hb, birth, wbk, cb, sb, l1b, l2b, cn, sn, tn, l1n, &
+                               l2n, wn)
+    integer, intent(in) :: nm                !! merges
+    integer, intent(in) :: ks(:)             !! their directions
+    integer, intent(in) :: ha, hb            !! offsets of hexagons a and b (ha unused for births)
+    logical, intent(in) :: birth             !! a is the birth of the direction
+    real(wp), intent(in) :: wbk(:)           !! weight of the births per direction (-)
+    real(wp), intent(in) :: cb, sb, l1b, l2b !! the birth hexagon: cos, sin, l1, l2
     real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
-    real(wp) :: l1b, l2b, x(6)
-    integer :: h2, h3
-    h2 = par%ndir + k
-    h3 = 2*par%ndir + k
-    if (wn(h2) > 0.0_wp .and. opn(h2)) then
-      if (wn(h3) == 0.0_wp .or. opn(h3)) then
-        call merge_hex(wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), &
-                       wn(h3), cn(h3), sn(h3), tn(h3), l1n(h3), l2n(h3))
-        wn(h2) = 0.0_wp
+    real(wp) :: wa(CHUNK), ca(CHUNK), sa(CHUNK), ta(CHUNK), l1a(CHUNK), l2a(CHUNK)
+    real(wp) :: wo(CHUNK), co(CHUNK), so(CHUNK), to(CHUNK), l1o(CHUNK), l2o(CHUNK)
+    real(wp) :: bad(CHUNK)
+    integer :: i0, np, i, k, a, b, nbad
+    do i0 = 1, nm, CHUNK
+      np = min(CHUNK, nm - i0 + 1)
+      if (birth) then
+        do i = 1, np
+          wa(i) = wbk(ks(i0 + i - 1))
+          ca(i) = cb
+          sa(i) = sb
+          ta(i) = 0.0_wp
+          l1a(i) = l1b
+          l2a(i) = l2b
+        end do
       else
-        x = [cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), wn(h2)]
-        cn(h2) = cn(h3); sn(h2) = sn(h3); tn(h2) = tn(h3)
-        l1n(h2) = l1n(h3); l2n(h2) = l2n(h3); wn(h2) = wn(h3)
-        cn(h3) = x(1); sn(h3) = x(2); tn(h3) = x(3)
-        l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
+        do i = 1, np
+          a = ha + ks(i0 + i - 1)
+          wa(i) = wn(a)
+          ca(i) = cn(a)
+          sa(i) = sn(a)
+          ta(i) = tn(a)
+          l1a(i) = l1n(a)
+          l2a(i) = l2n(a)
+        end do
       end if
-    end if
-    call birth_hexagon(par, cb, sb, l1b, l2b)
-    call merge_hex(wb, cb, sb, 0.0_wp, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
-                   l2n(h2))
-  end subroutine merge_birth
+      do i = 1, np
+        b = hb + ks(i0 + i - 1)
+        wo(i) = wn(b)
+        co(i) = cn(b)
+        so(i) = sn(b)
+        to(i) = tn(b)
+        l1o(i) = l1n(b)
+        l2o(i) = l2n(b)
+      end do
+      call merge_hex_batch(np, wa, ca, sa, ta, l1a, l2a, wo, co, so, to, l1o, l2o, bad, nbad)
+      do i = 1, np
+        k = ks(i0 + i - 1)
+        b = hb + k
+        if (bad(i) > 0.0_wp) then
+          call merge_hex(wa(i), ca(i), sa(i), ta(i), l1a(i), l2a(i), wn(b), cn(b), sn(b), &
+                         tn(b), l1n(b), l2n(b))
+        else
+          wn(b) = wo(i)
+          cn(b) = co(i)
+          sn(b) = so(i)
+          tn(b) = to(i)
+          l1n(b) = l1o(i)
+          l2n(b) = l2o(i)
+        end if
+        if (.not. birth) wn(ha + k) = 0.0_wp
+      end do
+    end do
+  end subroutine merge_listed
 
-  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
+  !> merge_hex on np packed pairs with both weights positive, branch-free (it vectorises): the
+  !> same operations as merge_hex's series branches. On return bad = 1 where those do not apply
+  !> (|sd| >= 0.1 cd or cd <= 0, or |f delta| >= 0.05: merge_hex must take the pair, the b
+  !> arrays hold no result there), else -1; nbad counts them.
+  pure subroutine merge_hex_batch(np, wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b, bad, &
+                                  nbad)
+    integer, intent(in) :: np                                    !! pairs
+    real(wp), intent(in) :: wa(np), ca(np), sa(np), ta(np), l1a(np), l2a(np)  !! hexagons a
+    real(wp), intent(inout) :: wb(np), cb(np), sb(np), tb(np), l1b(np), l2b(np)  !! b, the result
+    real(wp), intent(out) :: bad(np)       !! > 0: not done here
+    integer, intent(out) :: nbad           !! their number
+    real(wp) :: wt, f, d1, d2, sd, cd, x, x2, dl, q, sr, c, s, ok
+    integer :: i
+    nbad = 0
+    do i = 1, np
+      wt = wa(i) + wb(i)
+      f = wa(i)/wt
+      d1 = (wa(i)*0.5_wp*l2a(i)/sa(i) + wb(i)*0.5_wp*l2b(i)/sb(i))/wt
+      d2 = (wa(i)*(l1a(i) - l2a(i)*ca(i)/sa(i)) + wb(i)*(l1b(i) - l2b(i)*cb(i)/sb(i)))/wt
+      tb(i) = (wa(i)*ta(i) + wb(i)*tb(i))/wt
+      sd = sa(i)*cb(i) - ca(i)*sb(i)
+      cd = ca(i)*cb(i) + sa(i)*sb(i)
+      ok = merge(1.0_wp, 0.0_wp, cd > 0.0_wp)
+      ok = merge(ok, 0.0_wp, abs(sd) < 0.1_wp*cd)
+      x = sd/cd
+      x2 = x*x
+      dl = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
+           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp &
+           - x2*(1.0_wp/15.0_wp - x2*(1.0_wp/17.0_wp)))))))))
+      dl = f*dl
+      ok = merge(ok, 0.0_wp, abs(dl) < 5.0e-2_wp)
+      x2 = dl*dl
+      q = 1.0_wp - x2*(0.5_wp - x2*(1.0_wp/24.0_wp - x2*(1.0_wp/720.0_wp - x2*(1.0_wp/40320.0_wp))))
+      sr = dl*(1.0_wp - x2*(1.0_wp/6.0_wp - x2*(1.0_wp/120.0_wp - x2*(1.0_wp/5040.0_wp &
+           - x2*(1.0_wp/362880.0_wp)))))
+      c = cb(i)
+      s = sb(i)*q + c*sr
+      c = c*q - sb(i)*sr
+      cb(i) = c
+      sb(i) = s
+      l2b(i) = 2.0_wp*d1*s
+      l1b(i) = d2 + 2.0_wp*d1*c
+      wb(i) = wt
+      bad(i) = 1.0_wp - 2.0_wp*ok
+      nbad = nbad + merge(0, 1, ok > 0.0_wp)
+    end do
+  end subroutine merge_hex_batch
+
+  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_listed. An empty b
   !> (wb = 0) becomes a. The mean angle is alpha_b + f (alpha_a - alpha_b), f = wa/(wa + wb),
   !> with the difference from its sine and cosine and (cos, sin) of the mean by rotating b's:
   !> for the small differences and weight fractions of a birth (f of order LAMBDA_H deps_nn)

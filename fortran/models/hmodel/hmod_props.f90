@@ -46,7 +46,7 @@ module hmod_props
   !> PROPS entries the H-model needs: the renewal entries 11-13 may be left out (LAMBDA_H = 0)
   integer, parameter, public :: HMOD_NPROPS_MIN = 10
   !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
-  !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_birth);
+  !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_listed);
   !> the renewed cohorts are empty in dilative directions, so a call costs about 2 to 2.5 times
   !> the paper model's, docs/critical_state.md#cost]
   integer, parameter, public :: NCOH_RENEW = 3
