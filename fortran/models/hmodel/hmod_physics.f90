@@ -19,7 +19,7 @@ module hmod_physics
 
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
   !> columns of the renewal update's work arrays: per direction, per hexagon (renew_core)
-  integer, parameter :: RW_NDIR = 18, RW_NHEX = 8
+  integer, parameter :: RW_NDIR = 18, RW_NHEX = 9
 
   public :: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_fabric, hmodel_substeps, &
             isotropic_ratio
@@ -449,15 +449,13 @@ contains
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
     real(wp), intent(out) :: info(4)         !! failing direction for the message
     ! the per-direction and per-hexagon work arrays on the heap [choice: 3 NDIR hexagons of
-    ! them would need about 0.3 KiB of stack per direction, docs/contract.md]
-    real(wp), allocatable :: wk(:, :), wh(:, :)
-    logical, allocatable :: wl(:)
-    integer :: n, nh, ierr
+    ! them would need about 0.3 KiB of stack per direction, docs/contract.md], in one
+    ! allocation: RW_NDIR columns of NDIR, then RW_NHEX columns of NDIR NCOH
+    real(wp), allocatable :: wr(:)
+    integer :: n, nh, ierr, i0
     n = par%ndir
     nh = n*par%ncoh
-    allocate (wk(n, RW_NDIR), stat=ierr)
-    if (ierr == 0) allocate (wh(nh, RW_NHEX), stat=ierr)
-    if (ierr == 0) allocate (wl(nh), stat=ierr)
+    allocate (wr(n*RW_NDIR + nh*RW_NHEX), stat=ierr)
     if (ierr /= 0) then
       info = 0.0_wp
       info(4) = 1.0_wp
@@ -466,11 +464,16 @@ contains
       status = HM_ERR_NO_CONVERGENCE
       return
     end if
-    call renew_core(par, deps, statev, sig, ddsdde, status, info, wk(:, 1:3), wk(:, 4), &
-                    wh(:, 1), wh(:, 2), wh(:, 3), wh(:, 4), wh(:, 5), wh(:, 6), wl, &
-                    wk(:, 5), wk(:, 6), wk(:, 7), wk(:, 8), wk(:, 9), wh(:, 7), wh(:, 8), &
-                    wk(:, 10), wk(:, 11), wk(:, 12), wk(:, 13), wk(:, 14), wk(:, 15), &
-                    wk(:, 16), wk(:, 17), wk(:, 18))
+    i0 = n*RW_NDIR
+    call renew_core(par, deps, statev, sig, ddsdde, status, info, wr(1:3*n), wr(3*n + 1:4*n), &
+                    wr(i0 + 1:i0 + nh), wr(i0 + nh + 1:i0 + 2*nh), wr(i0 + 2*nh + 1:i0 + 3*nh), &
+                    wr(i0 + 3*nh + 1:i0 + 4*nh), wr(i0 + 4*nh + 1:i0 + 5*nh), &
+                    wr(i0 + 5*nh + 1:i0 + 6*nh), wr(i0 + 8*nh + 1:i0 + 9*nh), &
+                    wr(4*n + 1:5*n), wr(5*n + 1:6*n), wr(6*n + 1:7*n), wr(7*n + 1:8*n), &
+                    wr(8*n + 1:9*n), wr(i0 + 6*nh + 1:i0 + 7*nh), wr(i0 + 7*nh + 1:i0 + 8*nh), &
+                    wr(9*n + 1:10*n), wr(10*n + 1:11*n), wr(11*n + 1:12*n), wr(12*n + 1:13*n), &
+                    wr(13*n + 1:14*n), wr(14*n + 1:15*n), wr(15*n + 1:16*n), &
+                    wr(16*n + 1:17*n), wr(17*n + 1:18*n))
   end subroutine hmodel_update_renew
 
   !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
@@ -488,14 +491,14 @@ contains
     ! work arrays (scratch: their values on entry are not used)
     real(wp), intent(inout) :: pn(par%ndir, 3)       !! n (x) n per direction, Voigt (-)
     real(wp), intent(inout) :: w(par%ndir)           !! direction weights (-)
-    ! the new state per hexagon: cos, sin of the angle, T1, l1, l2, weight; contact 1 open
+    ! the new state per hexagon: cos, sin of the angle, T1, l1, l2, weight; open or not
     real(wp), intent(inout) :: cn(par%ndir*par%ncoh)   !! cos(alpha) (-)
     real(wp), intent(inout) :: sn(par%ndir*par%ncoh)   !! sin(alpha) (-)
     real(wp), intent(inout) :: tn(par%ndir*par%ncoh)   !! T1 (force)
     real(wp), intent(inout) :: l1n(par%ndir*par%ncoh)  !! l1 (length)
     real(wp), intent(inout) :: l2n(par%ndir*par%ncoh)  !! l2 (length)
     real(wp), intent(inout) :: wn(par%ndir*par%ncoh)   !! cohort weight (-)
-    logical, intent(inout) :: opn(par%ndir*par%ncoh)   !! open after the increment
+    real(wp), intent(inout) :: opn(par%ndir*par%ncoh)  !! 1 where open after the increment, else 0
     ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H
     ! where dilative, the births' weight
     real(wp), intent(inout) :: enk(par%ndir)           !! n.deps.n (-)
@@ -558,7 +561,7 @@ contains
     l1n = statev(il1 + 1:il1 + nh)
     l2n = statev(il2 + 1:il2 + nh)
     wn = statev(iw + 1:iw + nh)
-    opn = .true.
+    opn = 1.0_wp
     ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
     ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     ! (one vectorised call: expm_batch(0) = 1 exactly, as expm_small)
@@ -721,7 +724,7 @@ contains
             q2t(k) = q2t(k) + x*(bds2(2, i)*ml2(i))
             qve(k) = qve(k) + x*(bdv(1, i)*ml1(i) + g*bv(i))
             qvt(k) = qvt(k) + x*(bdv(2, i)*ml2(i))
-            opn(hk) = breg(i) == REGIME_OPEN
+            opn(hk) = merge(1.0_wp, 0.0_wp, breg(i) == REGIME_OPEN)
             bw(i) = w(k)*x
           end do
           ia = ib + 1
@@ -822,13 +825,13 @@ contains
     do k = 1, n
       if (.not. wb(k) > 0.0_wp) cycle
       h = n + k
-      if (.not. (wn(h) > 0.0_wp .and. opn(h))) cycle
+      if (.not. (wn(h) > 0.0_wp .and. opn(h) > 0.0_wp)) cycle
       j = h + n
       if (wn(j) == 0.0_wp) then
         cn(j) = cn(h); sn(j) = sn(h); tn(j) = tn(h)
         l1n(j) = l1n(h); l2n(j) = l2n(h); wn(j) = wn(h)
         wn(h) = 0.0_wp
-      else if (opn(j)) then
+      else if (opn(j) > 0.0_wp) then
         nm = nm + 1
         fl(nm) = k
       else
