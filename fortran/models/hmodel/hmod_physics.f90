@@ -3,6 +3,7 @@
 !> Internal convention: compression positive, in-plane Voigt (11, 22, 12), engineering shear.
 module hmod_physics
   use hm_kinds, only: wp, pi, finite
+  use, intrinsic :: iso_fortran_env, only: int64
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
   use hmod_props, only: hmod_params, HMOD_ID, RENEW_PACKING, RENEW_LOSS_OPEN
@@ -523,7 +524,8 @@ contains
     real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bw(max(CHUNK, par%ndir))
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    integer :: breg(CHUNK), fl(par%ndir*par%ncoh + 1), nfill
+    integer :: breg(CHUNK), fl(par%ndir*par%ncoh + 1), nw, kg
+    integer(int64) :: bits(par%ndir*par%ncoh/64 + 2), bacc
     real(wp) :: zin(4, 2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
@@ -554,14 +556,6 @@ contains
     wsum = 0.0_wp
     fs = 0.0_wp
     fo = 0.0_wp
-    ! the new state starts as the old one (empty cohorts keep theirs, open until they fill)
-    cn = statev(ic + 1:ic + nh)
-    sn = statev(is + 1:is + nh)
-    tn = statev(it + 1:it + nh)
-    l1n = statev(il1 + 1:il1 + nh)
-    l2n = statev(il2 + 1:il2 + nh)
-    wn = statev(iw + 1:iw + nh)
-    opn = 1.0_wp
     ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
     ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     ! (one vectorised call: expm_batch(0) = 1 exactly, as expm_small)
@@ -595,27 +589,37 @@ contains
     ! state (copied above) and add nothing.
     q1 = 0.0_wp; q2 = 0.0_wp; qv = 0.0_wp; q1e = 0.0_wp; q1t = 0.0_wp
     q2e = 0.0_wp; q2t = 0.0_wp; qve = 0.0_wp; qvt = 0.0_wp
-    ! the flags of the runs (vectorised), then one pass over them
-    nfill = 0
+    ! the runs: one bit per hexagon with weight, 64 to a word, then the runs and the gaps
+    ! between them found a word at a time (next_bit) [choice: the scan one hexagon at a time
+    ! took 2.5 k instructions a call at 10 % axial strain]. The gaps (empty hexagons) keep
+    ! their state and are open; the hexagons of the runs get theirs below.
     do h = 1, nh
       fl(h) = merge(1, 0, statev(iw + h) > 0.0_wp)
-      nfill = nfill + fl(h)
     end do
-    fl(nh + 1) = 0
-    kr = 1
-    do while (kr <= nh)
-      if (fl(kr) == 0) then
-        kr = kr + 1
-        cycle
+    nw = (nh + 63)/64
+    do j = 1, nw
+      ib = (j - 1)*64
+      bacc = 0_int64
+      do i = 1, min(64, nh - ib)
+        bacc = ior(bacc, shiftl(int(fl(ib + i), int64), i - 1))
+      end do
+      bits(j) = bacc
+    end do
+    bits(nw + 1) = 0_int64
+    kg = 1
+    do
+      kr = min(next_bit(bits, kg, .true.), nh + 1)
+      if (kr > kg) then
+        cn(kg:kr - 1) = statev(ic + kg:ic + kr - 1)
+        sn(kg:kr - 1) = statev(is + kg:is + kr - 1)
+        tn(kg:kr - 1) = statev(it + kg:it + kr - 1)
+        l1n(kg:kr - 1) = statev(il1 + kg:il1 + kr - 1)
+        l2n(kg:kr - 1) = statev(il2 + kg:il2 + kr - 1)
+        wn(kg:kr - 1) = statev(iw + kg:iw + kr - 1)
+        opn(kg:kr - 1) = 1.0_wp
       end if
-      kb = kr
-      if (nfill == nh) then
-        kb = nh
-      else
-        do while (fl(kb + 1) /= 0)
-          kb = kb + 1
-        end do
-      end if
+      if (kr > nh) exit
+      kb = next_bit(bits, kr, .false.) - 1
       do h = kr, kb, CHUNK
         nk = min(CHUNK, kb - h + 1)
         ! the strains of the batch's directions: a slice of enk, etk, or (a batch that crosses
@@ -739,7 +743,7 @@ contains
           end if
         end do
       end do
-      kr = kb + 1
+      kg = kb + 1
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
@@ -898,6 +902,34 @@ contains
     statev(HS_NSUB) = real(m, wp)
     status = HM_OK
   end subroutine renew_core
+
+  !> The first position at or after p whose bit in bits (bit i - 1 of word j: position
+  !> 64 (j - 1) + i) is one (one) or zero (not one); past the last word: 64 size(bits) + 1.
+  pure integer function next_bit(bits, p, one) result(q)
+    integer(int64), intent(in) :: bits(:)  !! the bits, 64 to a word
+    integer, intent(in) :: p               !! first position looked at (>= 1)
+    logical, intent(in) :: one             !! look for a one, else for a zero
+    integer(int64) :: x
+    integer :: j
+    j = (p - 1)/64 + 1
+    if (j > size(bits)) then
+      q = p
+      return
+    end if
+    x = bits(j)
+    if (.not. one) x = not(x)
+    x = iand(x, shiftl(-1_int64, mod(p - 1, 64)))
+    do while (x == 0_int64)
+      j = j + 1
+      if (j > size(bits)) then
+        q = 64*size(bits) + 1
+        return
+      end if
+      x = bits(j)
+      if (.not. one) x = not(x)
+    end do
+    q = 64*(j - 1) + trailz(x) + 1
+  end function next_bit
 
   !> Survival factor fh over the increment of every hexagon (direction k, cohort c: entry
   !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent. Contractive directions
