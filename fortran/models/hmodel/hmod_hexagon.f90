@@ -813,7 +813,7 @@ contains
 
   !> The mechanisms of hex_solve_batch (open_hexagon in closed form, branch-free): alpha_old
   !> inside [alpha_b, alpha_a] keeps its angle, above alpha_a it moves to alpha_a; no force.
-  !> The few below alpha_b (they move to alpha_b) are done after, one by one. bad >= 0 where
+  !> Those below alpha_b (they move to alpha_b) are done after. bad >= 0 where
   !> alpha_a is not defined (hex_solve takes the hexagon); retry = 1 (no Newton pass).
   pure subroutine batch_open(p, n, l1, l2, c0, s0, c, s, t, reg, s1, s2, v, ds1, ds2, dv, bad, &
                              retry)
@@ -828,17 +828,19 @@ contains
     real(wp), intent(out) :: bad(n)       !! >= 0: not on the fast path
     real(wp), intent(out) :: retry(n)     !! 1: no Newton pass
     real(wp) :: d0, hh, inv_s, d1, d2, rr, rr2, cc, ss, daa, dab, dd2, ssa, cca, daba, bada, ma
-    real(wp) :: below(n), h0, cm, rsc
-    integer :: j
+    real(wp) :: below(n), h0, cm, rsc, mb
+    integer :: j, nbel
     logical :: at_a
     d0 = p%d0
     h0 = 0.5_wp/d0
     hh = 0.5_wp*p%h
+    nbel = 0
     do j = 1, n
       inv_s = 1.0_wp/s0(j)
       d1 = 0.5_wp*l2(j)*inv_s
       d2 = l1(j) - 2.0_wp*d1*c0(j)
       below(j) = merge(1.0_wp, -1.0_wp, d2 < d0)
+      nbel = nbel + merge(1, 0, d2 < d0)
       ! above alpha_a (contact 1 would overlap): to alpha_a, where it just touches
       at_a = d1 < d0
       ssa = l2(j)*h0
@@ -881,7 +883,38 @@ contains
       dv(1, j) = hh*l2(j) + hh*l2(j)
       dv(2, j) = hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)
     end do
-    ! below alpha_b (contact 2 would overlap): to alpha_b, where it just touches
+    ! below alpha_b (contact 2 would overlap): to alpha_b, where it just touches. Where most of
+    ! the run is below alpha_b, every hexagon is computed in one pass that vectorises, and the
+    ! result chosen by a factor 1 or 0, exactly (1 x + 0 y = x: both forms are finite), else
+    ! the few one by one [choice: the mechanisms of the renewed cohorts mostly lie at alpha_b,
+    ! about 100 a call at 10 % axial strain at NDIR 90, and one by one their square roots and
+    ! five divisions were the largest cost of the batch; the paper model's runs have few, and
+    ! the pass over all of them would cost it 2-3 %. The same operations per hexagon either
+    ! way: the results do not depend on the choice]
+    if (nbel == 0) return
+    if (2*nbel >= n) then
+      do j = 1, n
+        mb = 0.5_wp + 0.5_wp*below(j)
+        rr2 = l2(j)**2 + (l1(j) - d0)**2
+        rr = sqrt(rr2)
+        cc = (l1(j) - d0)/rr
+        ss = l2(j)/rr
+        daa = -l2(j)/rr2
+        dab = (l1(j) - d0)/rr2
+        inv_s = 1.0_wp/ss
+        d1 = 0.5_wp*l2(j)*inv_s
+        d2 = l1(j) - 2.0_wp*d1*cc
+        dd2 = 2.0_wp*d1*inv_s
+        bad(j) = mb*(-1.0_wp) + (1.0_wp - mb)*bad(j)
+        c(j) = mb*cc + (1.0_wp - mb)*c(j)
+        s(j) = mb*ss + (1.0_wp - mb)*s(j)
+        v(j) = mb*(hh*l2(j)*(l1(j) + d2)) + (1.0_wp - mb)*v(j)
+        dv(1, j) = mb*(hh*l2(j)*(1.0_wp + dd2*daa) + hh*l2(j)) + (1.0_wp - mb)*dv(1, j)
+        dv(2, j) = mb*(hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)) &
+                   + (1.0_wp - mb)*dv(2, j)
+      end do
+      return
+    end if
     do j = 1, n
       if (below(j) < 0.0_wp) cycle
       rr2 = l2(j)**2 + (l1(j) - d0)**2
