@@ -948,11 +948,11 @@ contains
   pure subroutine loss_fractions(par, statev, enk, ek, gk, fh, gh)
     type(hmod_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: statev(:)   !! state at the start of the increment
-    real(wp), intent(in) :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
-    real(wp), intent(in) :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
-    real(wp), intent(in) :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
-    real(wp), intent(out) :: fh(:)      !! survival factor per hexagon (-)
-    real(wp), intent(out) :: gh(:)      !! d log(fh)/d deps_nn per hexagon (-)
+    real(wp), intent(in), contiguous :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
+    real(wp), intent(in), contiguous :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
+    real(wp), intent(in), contiguous :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
+    real(wp), intent(out), contiguous :: fh(:)      !! survival factor per hexagon (-)
+    real(wp), intent(out), contiguous :: gh(:)      !! d log(fh)/d deps_nn per hexagon (-)
     real(wp) :: om, wo, wc, ls, x
     logical :: op(par%ncoh)
     integer :: n, nh, k, coh, h, is, il2, iw
@@ -1017,7 +1017,7 @@ contains
   pure real(wp) function closed_void_ratio(par, statev, w) result(e)
     type(hmod_params), intent(in) :: par  !! parameters
     real(wp), intent(in) :: statev(:)   !! state at the start of the increment
-    real(wp), intent(in) :: w(:)        !! direction weights (-)
+    real(wp), intent(in), contiguous :: w(:)        !! direction weights (-)
     real(wp) :: c, s, l1, l2, d1, d2, x, asum, wsum
     integer :: k, coh, h, nh
     nh = par%ndir*par%ncoh
@@ -1130,12 +1130,12 @@ contains
   pure subroutine merge_listed(nm, ks, ha, hb, birth, wbk, cb, sb, l1b, l2b, cn, sn, tn, l1n, &
                                l2n, wn)
     integer, intent(in) :: nm                !! merges
-    integer, intent(in) :: ks(:)             !! their directions
+    integer, intent(in), contiguous :: ks(:)     !! their directions
     integer, intent(in) :: ha, hb            !! offsets of hexagons a and b (ha unused for births)
     logical, intent(in) :: birth             !! a is the birth of the direction
-    real(wp), intent(in) :: wbk(:)           !! weight of the births per direction (-)
+    real(wp), intent(in), contiguous :: wbk(:)   !! weight of the births per direction (-)
     real(wp), intent(in) :: cb, sb, l1b, l2b !! the birth hexagon: cos, sin, l1, l2
-    real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
+    real(wp), intent(inout), contiguous :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! state
     real(wp) :: wa(CHUNK), ca(CHUNK), sa(CHUNK), ta(CHUNK), l1a(CHUNK), l2a(CHUNK)
     real(wp) :: wo(CHUNK), co(CHUNK), so(CHUNK), to(CHUNK), l1o(CHUNK), l2o(CHUNK)
     real(wp) :: bad(CHUNK)
