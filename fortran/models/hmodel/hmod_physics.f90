@@ -474,17 +474,20 @@ contains
                     wr(8*n + 1:9*n), wr(i0 + 6*nh + 1:i0 + 7*nh), wr(i0 + 7*nh + 1:i0 + 8*nh), &
                     wr(9*n + 1:10*n), wr(10*n + 1:11*n), wr(11*n + 1:12*n), wr(12*n + 1:13*n), &
                     wr(13*n + 1:14*n), wr(14*n + 1:15*n), wr(15*n + 1:16*n), &
-                    wr(16*n + 1:17*n), wr(17*n + 1:18*n))
+                    wr(16*n + 1:17*n), wr(17*n + 1:18*n), size(statev))
   end subroutine hmodel_update_renew
 
   !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
   !> code is that of automatic arrays).
   pure subroutine renew_core(par, deps, statev, sig, ddsdde, status, info, pn, w, cn, sn, tn, &
                              l1n, l2n, wn, opn, enk, etk, ek, gk, wb, fh, gh, q1, q2, qv, q1e, &
-                             q1t, q2e, q2t, qve, qvt)
+                             q1t, q2e, q2t, qve, qvt, ns)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
-    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
+    integer, intent(in) :: ns                !! size of statev
+    ! (explicit shape: unit stride in every access; the caller's STATEV is contiguous, so it
+    ! is passed as it lies)
+    real(wp), intent(inout) :: statev(ns)    !! state (header and blocks, see hmod_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
@@ -947,7 +950,7 @@ contains
   !>   loses in proportion.
   pure subroutine loss_fractions(par, statev, enk, ek, gk, fh, gh)
     type(hmod_params), intent(in) :: par  !! parameters
-    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in), contiguous :: statev(:)   !! state at the start of the increment
     real(wp), intent(in), contiguous :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
     real(wp), intent(in), contiguous :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
     real(wp), intent(in), contiguous :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
@@ -1016,7 +1019,7 @@ contains
   !> not the packing; the load-bearing skeleton is the packing new contacts form in]
   pure real(wp) function closed_void_ratio(par, statev, w) result(e)
     type(hmod_params), intent(in) :: par  !! parameters
-    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in), contiguous :: statev(:)   !! state at the start of the increment
     real(wp), intent(in), contiguous :: w(:)        !! direction weights (-)
     real(wp) :: c, s, l1, l2, d1, d2, x, asum, wsum
     integer :: k, coh, h, nh
