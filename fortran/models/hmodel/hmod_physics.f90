@@ -534,7 +534,8 @@ contains
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
-    integer :: ia, ib, nm
+    integer :: ia, ib, nm, hf
+    logical :: lossopen
     logical :: ok
 
     info = 0.0_wp
@@ -571,6 +572,7 @@ contains
     call expm_batch(n, wb, ek)
     ! survival factor fh of every hexagon over the increment and gh = d log(fh)/d en
     call loss_fractions(par, statev, enk, ek, gk, fh, gh)
+    lossopen = iand(par%renew_rule, RENEW_LOSS_OPEN) /= 0
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
     if (iand(par%renew_rule, RENEW_PACKING) /= 0) then
@@ -713,15 +715,16 @@ contains
         do while (ia <= nk)
           ho = ((h + ia - 2)/n)*n
           ib = min(nk, ho + n - h + 1)
+          hf = merge(ho, 0, lossopen)
           do i = ia, ib
             hk = h + i - 1
             k = hk - ho
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(hk) = bc(i)*fix
             sn(hk) = bsn(i)*fix
-            x = statev(iw + hk)*fh(hk)
+            x = statev(iw + hk)*fh(k + hf)
             wn(hk) = x
-            g = gh(hk)
+            g = gh(k + hf)
             q1(k) = q1(k) + x*bs1(i)
             q2(k) = q2(k) + x*bs2(i)
             qv(k) = qv(k) + x*bv(i)
@@ -935,7 +938,8 @@ contains
   end function next_bit
 
   !> Survival factor fh over the increment of every hexagon (direction k, cohort c: entry
-  !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent. Contractive directions
+  !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent; without RENEW_LOSS_OPEN
+  !> those of direction k only, in entry k (every cohort has them). Contractive directions
   !> keep their hexagons (fh = 1, gh = 0). In a dilative direction the weight
   !> Omega (1 - exp(LAMBDA_H deps_nn)) is lost (Omega: the direction's total weight):
   !> - RENEW_RULE without RENEW_LOSS_OPEN: every cohort loses the same fraction
@@ -961,14 +965,16 @@ contains
     integer :: n, nh, k, coh, h, is, il2, iw
     n = par%ndir
     nh = n*par%ncoh
-    do coh = 1, par%ncoh
-      do k = 1, n
-        h = (coh - 1)*n + k
-        fh(h) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
-        gh(h) = gk(k)
-      end do
+    do k = 1, n
+      fh(k) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+      gh(k) = gk(k)
     end do
+    ! (without RENEW_LOSS_OPEN every cohort has its direction's: only fh(1:n), gh(1:n) set)
     if (iand(par%renew_rule, RENEW_LOSS_OPEN) == 0) return
+    do coh = 2, par%ncoh
+      fh((coh - 1)*n + 1:coh*n) = fh(1:n)
+      gh((coh - 1)*n + 1:coh*n) = gh(1:n)
+    end do
     is = hmod_block_start(HB_SINA, nh) - 1
     il2 = hmod_block_start(HB_L2, nh) - 1
     iw = hmod_block_start(HB_W, nh) - 1
