@@ -120,7 +120,7 @@ module hmod_hexagon
   end type hex_result
 
   public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small, &
-            expm_batch
+            expm_batch, length_factors
 
 contains
 
@@ -155,6 +155,29 @@ contains
   end subroutine expm_batch
 
   !> The Taylor series of expm_small (truncation below 3e-21 for |x| < 1e-2), without the branch.
+  !> The length factors exp(-en), exp(-et) of n steps as hex_solve_batch takes them (the
+  !> series, or the intrinsic for both where max(|en|, |et|) >= 1e-2), for a caller that
+  !> hands them to several batches on the same directions (hex_solve_batch's e1, e2).
+  pure subroutine length_factors(n, en, et, e1, e2)
+    integer, intent(in) :: n                   !! steps
+    real(wp), intent(in) :: en(n), et(n)       !! n.deps.n and t.deps.t (-)
+    real(wp), intent(out) :: e1(n), e2(n)      !! exp(-en), exp(-et) (-)
+    integer :: i, nr
+    nr = 0
+    do i = 1, n
+      e1(i) = exp_series(-en(i))
+      e2(i) = exp_series(-et(i))
+      nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
+    end do
+    if (nr == 0) return
+    do i = 1, n
+      if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
+        e1(i) = exp(-en(i))
+        e2(i) = exp(-et(i))
+      end if
+    end do
+  end subroutine length_factors
+
   pure elemental real(wp) function exp_series(x)
     real(wp), intent(in) :: x  !! argument, |x| < 1e-2 (-)
     exp_series = 1.0_wp + x*(1.0_wp + x*(0.5_wp + x*(1.0_wp/6.0_wp + x*(1.0_wp/24.0_wp &
@@ -414,7 +437,7 @@ contains
   !> Newton passes from alpha_a (batch_open1) instead of going to hex_solve. [choice: opt-in,
   !> so that the paper model's hexagons keep hex_solve's iterates and its results bit for bit]
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
-                                  s1, s2, v, ds1, ds2, dv, ok, open1)
+                                  s1, s2, v, ds1, ds2, dv, ok, open1, e1, e2)
     type(hex_params), intent(in) :: p     !! contact constants
     integer, intent(in) :: nk             !! hexagons in the batch
     real(wp), intent(in) :: en(nk), et(nk)   !! n.deps.n and t.deps.t of the step (-)
@@ -428,6 +451,9 @@ contains
     real(wp), intent(out) :: ds1(2, nk), ds2(2, nk), dv(2, nk)  !! their d / d(l1, l2)
     logical, intent(out) :: ok            !! false if some hexagon could not be solved
     logical, intent(in), optional :: open1   !! start from alpha_a where contact 1 is open
+    ! the length factors exp(-en), exp(-et), from length_factors (a caller that solves several
+    ! cohorts on the same directions computes them once)
+    real(wp), intent(in), optional :: e1(nk), e2(nk)  !! exp(-en), exp(-et) (-)
     real(wp) :: sidem
     real(wp) :: bad(nk), mech(nk), dl(nk), prev(nk), retry(nk)
     ! packed hexagons that take another Newton iteration
@@ -447,16 +473,23 @@ contains
     sidem = 6.0e-2_wp*sqrt(1.0_wp + p%mu*p%mu)
 
     ! Kinematic localisation (Eqs 9-10), integrated exactly over the step
-    do i = 1, nk
-      l1(i) = l1o(i)*exp_series(-en(i))
-      l2(i) = l2o(i)*exp_series(-et(i))
-    end do
-    ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
-    ! batch-wide check (a vectorised count)
     nr = 0
-    do i = 1, nk
-      nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
-    end do
+    if (present(e1) .and. present(e2)) then
+      do i = 1, nk
+        l1(i) = l1o(i)*e1(i)
+        l2(i) = l2o(i)*e2(i)
+      end do
+    else
+      do i = 1, nk
+        l1(i) = l1o(i)*exp_series(-en(i))
+        l2(i) = l2o(i)*exp_series(-et(i))
+      end do
+      ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
+      ! batch-wide check (a vectorised count)
+      do i = 1, nk
+        nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
+      end do
+    end if
     if (nr > 0) then
       do i = 1, nk
         if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then

@@ -14,13 +14,13 @@ module hmod_physics
   use hm_substep, only: substep_count
   use hm_tensor, only: strain_emax_2d
   use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
-                        expm_batch, REGIME_OPEN, REGIME_STICK, hex_regime
+                        expm_batch, REGIME_OPEN, REGIME_STICK, hex_regime, length_factors
   implicit none
   private
 
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
   !> columns of the renewal update's work arrays: per direction, per hexagon (renew_core)
-  integer, parameter :: RW_NDIR = 18, RW_NHEX = 9
+  integer, parameter :: RW_NDIR = 20, RW_NHEX = 9
 
   public :: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_fabric, hmodel_substeps, &
             isotropic_ratio
@@ -474,14 +474,15 @@ contains
                     wr(8*n + 1:9*n), wr(i0 + 6*nh + 1:i0 + 7*nh), wr(i0 + 7*nh + 1:i0 + 8*nh), &
                     wr(9*n + 1:10*n), wr(10*n + 1:11*n), wr(11*n + 1:12*n), wr(12*n + 1:13*n), &
                     wr(13*n + 1:14*n), wr(14*n + 1:15*n), wr(15*n + 1:16*n), &
-                    wr(16*n + 1:17*n), wr(17*n + 1:18*n), size(statev))
+                    wr(16*n + 1:17*n), wr(17*n + 1:18*n), wr(18*n + 1:19*n), &
+                    wr(19*n + 1:20*n), size(statev))
   end subroutine hmodel_update_renew
 
   !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
   !> code is that of automatic arrays).
   pure subroutine renew_core(par, deps, statev, sig, ddsdde, status, info, pn, w, cn, sn, tn, &
                              l1n, l2n, wn, opn, enk, etk, ek, gk, wb, fh, gh, q1, q2, qv, q1e, &
-                             q1t, q2e, q2t, qve, qvt, ns)
+                             q1t, q2e, q2t, qve, qvt, e1k, e2k, ns)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
     integer, intent(in) :: ns                !! size of statev
@@ -518,11 +519,13 @@ contains
     real(wp), intent(inout) :: q1(par%ndir), q1e(par%ndir), q1t(par%ndir)  !! v s1 and d/d(en, et)
     real(wp), intent(inout) :: q2(par%ndir), q2e(par%ndir), q2t(par%ndir)  !! v s2 and d/d(en, et)
     real(wp), intent(inout) :: qv(par%ndir), qve(par%ndir), qvt(par%ndir)  !! v and d/d(en, et)
+    ! per direction: the length factors of the step (hex_solve_batch's, once for all cohorts)
+    real(wp), intent(inout) :: e1k(par%ndir), e2k(par%ndir)  !! exp(-en), exp(-et) (-)
 
     type(hex_params) :: hp
     type(hex_result) :: r
     ! n.deps.n and t.deps.t of a batch that crosses a cohort boundary
-    real(wp) :: ben(CHUNK), bet(CHUNK)
+    real(wp) :: ben(CHUNK), bet(CHUNK), be1(CHUNK), be2(CHUNK)
     real(wp) :: rm, tr, c, s, t, l1, l2, fix, g, x, wsum, wbsum, fs, fo
     real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bw(max(CHUNK, par%ndir))
@@ -570,6 +573,7 @@ contains
       wb(k) = par%lambda_h*enk(k)
     end do
     call expm_batch(n, wb, ek)
+    if (m == 1) call length_factors(n, enk, etk, e1k, e2k)
     ! survival factor fh of every hexagon over the increment and gh = d log(fh)/d en
     call loss_fractions(par, statev, enk, ek, gk, fh, gh)
     lossopen = iand(par%renew_rule, RENEW_LOSS_OPEN) /= 0
@@ -637,6 +641,8 @@ contains
             ib = min(nk - ia, n - k + 1)
             ben(ia + 1:ia + ib) = enk(k:k + ib - 1)
             bet(ia + 1:ia + ib) = etk(k:k + ib - 1)
+            be1(ia + 1:ia + ib) = e1k(k:k + ib - 1)
+            be2(ia + 1:ia + ib) = e2k(k:k + ib - 1)
             ia = ia + ib
             k = 1
           end do
@@ -648,13 +654,15 @@ contains
                                  statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
                                  statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
                                  l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true., &
+                                 e1=e1k(k0:k0 + nk - 1), e2=e2k(k0:k0 + nk - 1))
           else
             call hex_solve_batch(hp, nk, ben, bet, statev(il1 + h:il1 + h + nk - 1), &
                                  statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
                                  statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
                                  l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true., &
+                                 e1=be1(1:nk), e2=be2(1:nk))
           end if
           if (.not. ok) then
             do i = 1, nk
