@@ -49,7 +49,7 @@ def test_concurrent_threads_match_sequential_bit_for_bit(threads_exe, material, 
 
 
 # The largest direction count of each model, in threads with a 256 KiB stack (the kernel needs
-# less, docs/contract.md gives the measured figures, 172 KiB with renewal; musl's default is
+# less, docs/contract.md gives the measured figures, 173 KiB with renewal; musl's default is
 # 128 KiB), with a STATEV
 # two million entries longer than needed: the extra entries are left as they were (a marker the
 # harness checks) and cost no stack.

@@ -47,8 +47,8 @@ module hmod_props
   integer, parameter, public :: HMOD_NPROPS_MIN = 10
   !> cohorts of hexagons per direction when renewal is on [choice: the initial population,
   !> the renewed hexagons that carry force, those that have opened (hmod_physics:merge_listed);
-  !> the renewed cohorts are empty in dilative directions, so a call costs about 2 to 2.5 times
-  !> the paper model's, docs/critical_state.md#cost]
+  !> the renewed cohorts are empty in dilative directions, so a call costs about 1.8 to 2.6
+  !> times the paper model's, docs/critical_state.md#cost]
   integer, parameter, public :: NCOH_RENEW = 3
   integer, parameter, public :: NDIR_MAX = 720       !! largest direction count accepted
 
