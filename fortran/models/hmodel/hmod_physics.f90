@@ -537,7 +537,7 @@ contains
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
-    integer :: ia, ib, nm, hf
+    integer :: ia, ib, nm, nb, hf
     logical :: lossopen
     logical :: ok
 
@@ -838,43 +838,50 @@ contains
     ! packed and done by merge_hex_batch [choice: vectorised, the divisions of about 40 merges a
     ! call at 10 % axial strain no longer one by one; the same operations per merge, so the
     ! results do not change]. fl, no longer needed, lists the directions of the full merges.
-    ! 1. an open cohort 2 joins cohort 3 (copied into an empty one), or swaps with a closed one
+    ! One pass over the directions: 1. an open cohort 2 joins cohort 3 (copied into an empty
+    ! one; a full merge listed in fl(1:nm)), or swaps with a closed one; 2. the births join
+    ! cohort 2, or fill it when empty (a full merge listed in fl(n + 1:n + nb); where cohort 2
+    ! waits for its full merge into cohort 3, the births fill it after that merge)
     nm = 0
+    nb = 0
     do k = 1, n
       if (.not. wb(k) > 0.0_wp) cycle
       h = n + k
-      if (.not. (wn(h) > 0.0_wp .and. opn(h) > 0.0_wp)) cycle
-      j = h + n
-      if (wn(j) == 0.0_wp) then
-        cn(j) = cn(h); sn(j) = sn(h); tn(j) = tn(h)
-        l1n(j) = l1n(h); l2n(j) = l2n(h); wn(j) = wn(h)
-        wn(h) = 0.0_wp
-      else if (opn(j) > 0.0_wp) then
-        nm = nm + 1
-        fl(nm) = k
-      else
-        c = cn(h); s = sn(h); t = tn(h); l1 = l1n(h); l2 = l2n(h); x = wn(h)
-        cn(h) = cn(j); sn(h) = sn(j); tn(h) = tn(j)
-        l1n(h) = l1n(j); l2n(h) = l2n(j); wn(h) = wn(j)
-        cn(j) = c; sn(j) = s; tn(j) = t
-        l1n(j) = l1; l2n(j) = l2; wn(j) = x
+      if (wn(h) > 0.0_wp .and. opn(h) > 0.0_wp) then
+        j = h + n
+        if (wn(j) == 0.0_wp) then
+          cn(j) = cn(h); sn(j) = sn(h); tn(j) = tn(h)
+          l1n(j) = l1n(h); l2n(j) = l2n(h); wn(j) = wn(h)
+          wn(h) = 0.0_wp
+        else if (opn(j) > 0.0_wp) then
+          nm = nm + 1
+          fl(nm) = k
+          cycle
+        else
+          c = cn(h); s = sn(h); t = tn(h); l1 = l1n(h); l2 = l2n(h); x = wn(h)
+          cn(h) = cn(j); sn(h) = sn(j); tn(h) = tn(j)
+          l1n(h) = l1n(j); l2n(h) = l2n(j); wn(h) = wn(j)
+          cn(j) = c; sn(j) = s; tn(j) = t
+          l1n(j) = l1; l2n(j) = l2; wn(j) = x
+        end if
       end if
-    end do
-    call merge_listed(nm, fl, n, 2*n, .false., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, l2n, wn)
-    ! 2. the births join cohort 2 (or fill it, when empty)
-    nm = 0
-    do k = 1, n
-      if (.not. wb(k) > 0.0_wp) cycle
-      h = n + k
       if (wn(h) == 0.0_wp) then
         cn(h) = cb; sn(h) = sb; tn(h) = 0.0_wp
         l1n(h) = l1b; l2n(h) = l2b; wn(h) = wb(k)
       else
-        nm = nm + 1
-        fl(nm) = k
+        nb = nb + 1
+        fl(n + nb) = k
       end if
     end do
-    call merge_listed(nm, fl, 0, n, .true., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, l2n, wn)
+    call merge_listed(nm, fl(1:nm), n, 2*n, .false., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, &
+                      l2n, wn)
+    do i = 1, nm
+      h = n + fl(i)
+      cn(h) = cb; sn(h) = sb; tn(h) = 0.0_wp
+      l1n(h) = l1b; l2n(h) = l2b; wn(h) = wb(fl(i))
+    end do
+    call merge_listed(nb, fl(n + 1:n + nb), 0, n, .true., wb, cb, sb, l1b, l2b, cn, sn, tn, l1n, &
+                      l2n, wn)
 
     ! (the six blocks summed hexagon by hexagon first, into fh, no longer needed; then four
     ! independent partial sums: both loops vectorise)
