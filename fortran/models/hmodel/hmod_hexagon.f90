@@ -120,7 +120,7 @@ module hmod_hexagon
   end type hex_result
 
   public :: hex_solve, hex_solve_batch, hex_init, hex_regime, rotate_angle, expm_small, &
-            expm_batch
+            expm_batch, length_factors
 
 contains
 
@@ -155,6 +155,29 @@ contains
   end subroutine expm_batch
 
   !> The Taylor series of expm_small (truncation below 3e-21 for |x| < 1e-2), without the branch.
+  !> The length factors exp(-en), exp(-et) of n steps as hex_solve_batch takes them (the
+  !> series, or the intrinsic for both where max(|en|, |et|) >= 1e-2), for a caller that
+  !> hands them to several batches on the same directions (hex_solve_batch's e1, e2).
+  pure subroutine length_factors(n, en, et, e1, e2)
+    integer, intent(in) :: n                   !! steps
+    real(wp), intent(in) :: en(n), et(n)       !! n.deps.n and t.deps.t (-)
+    real(wp), intent(out) :: e1(n), e2(n)      !! exp(-en), exp(-et) (-)
+    integer :: i, nr
+    nr = 0
+    do i = 1, n
+      e1(i) = exp_series(-en(i))
+      e2(i) = exp_series(-et(i))
+      nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
+    end do
+    if (nr == 0) return
+    do i = 1, n
+      if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
+        e1(i) = exp(-en(i))
+        e2(i) = exp(-et(i))
+      end if
+    end do
+  end subroutine length_factors
+
   pure elemental real(wp) function exp_series(x)
     real(wp), intent(in) :: x  !! argument, |x| < 1e-2 (-)
     exp_series = 1.0_wp + x*(1.0_wp + x*(0.5_wp + x*(1.0_wp/6.0_wp + x*(1.0_wp/24.0_wp &
@@ -414,7 +437,7 @@ contains
   !> Newton passes from alpha_a (batch_open1) instead of going to hex_solve. [choice: opt-in,
   !> so that the paper model's hexagons keep hex_solve's iterates and its results bit for bit]
   pure subroutine hex_solve_batch(p, nk, en, et, l1o, l2o, c0, s0, t0, l1, l2, c, s, t, reg, &
-                                  s1, s2, v, ds1, ds2, dv, ok, open1)
+                                  s1, s2, v, ds1, ds2, dv, ok, open1, e1, e2)
     type(hex_params), intent(in) :: p     !! contact constants
     integer, intent(in) :: nk             !! hexagons in the batch
     real(wp), intent(in) :: en(nk), et(nk)   !! n.deps.n and t.deps.t of the step (-)
@@ -428,6 +451,9 @@ contains
     real(wp), intent(out) :: ds1(2, nk), ds2(2, nk), dv(2, nk)  !! their d / d(l1, l2)
     logical, intent(out) :: ok            !! false if some hexagon could not be solved
     logical, intent(in), optional :: open1   !! start from alpha_a where contact 1 is open
+    ! the length factors exp(-en), exp(-et), from length_factors (a caller that solves several
+    ! cohorts on the same directions computes them once)
+    real(wp), intent(in), optional :: e1(nk), e2(nk)  !! exp(-en), exp(-et) (-)
     real(wp) :: sidem
     real(wp) :: bad(nk), mech(nk), dl(nk), prev(nk), retry(nk)
     ! packed hexagons that take another Newton iteration
@@ -447,16 +473,23 @@ contains
     sidem = 6.0e-2_wp*sqrt(1.0_wp + p%mu*p%mu)
 
     ! Kinematic localisation (Eqs 9-10), integrated exactly over the step
-    do i = 1, nk
-      l1(i) = l1o(i)*exp_series(-en(i))
-      l2(i) = l2o(i)*exp_series(-et(i))
-    end do
-    ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
-    ! batch-wide check (a vectorised count)
     nr = 0
-    do i = 1, nk
-      nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
-    end do
+    if (present(e1) .and. present(e2)) then
+      do i = 1, nk
+        l1(i) = l1o(i)*e1(i)
+        l2(i) = l2o(i)*e2(i)
+      end do
+    else
+      do i = 1, nk
+        l1(i) = l1o(i)*exp_series(-en(i))
+        l2(i) = l2o(i)*exp_series(-et(i))
+      end do
+      ! beyond the series' range (sub-increments above 1e-2): the intrinsic, behind one
+      ! batch-wide check (a vectorised count)
+      do i = 1, nk
+        nr = nr + merge(1, 0, max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp)
+      end do
+    end if
     if (nr > 0) then
       do i = 1, nk
         if (max(abs(en(i)), abs(et(i))) >= 1.0e-2_wp) then
@@ -813,7 +846,7 @@ contains
 
   !> The mechanisms of hex_solve_batch (open_hexagon in closed form, branch-free): alpha_old
   !> inside [alpha_b, alpha_a] keeps its angle, above alpha_a it moves to alpha_a; no force.
-  !> The few below alpha_b (they move to alpha_b) are done after, one by one. bad >= 0 where
+  !> Those below alpha_b (they move to alpha_b) are done after. bad >= 0 where
   !> alpha_a is not defined (hex_solve takes the hexagon); retry = 1 (no Newton pass).
   pure subroutine batch_open(p, n, l1, l2, c0, s0, c, s, t, reg, s1, s2, v, ds1, ds2, dv, bad, &
                              retry)
@@ -828,17 +861,19 @@ contains
     real(wp), intent(out) :: bad(n)       !! >= 0: not on the fast path
     real(wp), intent(out) :: retry(n)     !! 1: no Newton pass
     real(wp) :: d0, hh, inv_s, d1, d2, rr, rr2, cc, ss, daa, dab, dd2, ssa, cca, daba, bada, ma
-    real(wp) :: below(n), h0, cm, rsc
-    integer :: j
+    real(wp) :: below(n), h0, cm, rsc, mb
+    integer :: j, nbel
     logical :: at_a
     d0 = p%d0
     h0 = 0.5_wp/d0
     hh = 0.5_wp*p%h
+    nbel = 0
     do j = 1, n
       inv_s = 1.0_wp/s0(j)
       d1 = 0.5_wp*l2(j)*inv_s
       d2 = l1(j) - 2.0_wp*d1*c0(j)
       below(j) = merge(1.0_wp, -1.0_wp, d2 < d0)
+      nbel = nbel + merge(1, 0, d2 < d0)
       ! above alpha_a (contact 1 would overlap): to alpha_a, where it just touches
       at_a = d1 < d0
       ssa = l2(j)*h0
@@ -881,7 +916,38 @@ contains
       dv(1, j) = hh*l2(j) + hh*l2(j)
       dv(2, j) = hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)
     end do
-    ! below alpha_b (contact 2 would overlap): to alpha_b, where it just touches
+    ! below alpha_b (contact 2 would overlap): to alpha_b, where it just touches. Where most of
+    ! the run is below alpha_b, every hexagon is computed in one pass that vectorises, and the
+    ! result chosen by a factor 1 or 0, exactly (1 x + 0 y = x: both forms are finite), else
+    ! the few one by one [choice: the mechanisms of the renewed cohorts mostly lie at alpha_b,
+    ! about 100 a call at 10 % axial strain at NDIR 90, and one by one their square roots and
+    ! five divisions were the largest cost of the batch; the paper model's runs have few, and
+    ! the pass over all of them would cost it 2-3 %. The same operations per hexagon either
+    ! way: the results do not depend on the choice]
+    if (nbel == 0) return
+    if (2*nbel >= n) then
+      do j = 1, n
+        mb = 0.5_wp + 0.5_wp*below(j)
+        rr2 = l2(j)**2 + (l1(j) - d0)**2
+        rr = sqrt(rr2)
+        cc = (l1(j) - d0)/rr
+        ss = l2(j)/rr
+        daa = -l2(j)/rr2
+        dab = (l1(j) - d0)/rr2
+        inv_s = 1.0_wp/ss
+        d1 = 0.5_wp*l2(j)*inv_s
+        d2 = l1(j) - 2.0_wp*d1*cc
+        dd2 = 2.0_wp*d1*inv_s
+        bad(j) = mb*(-1.0_wp) + (1.0_wp - mb)*bad(j)
+        c(j) = mb*cc + (1.0_wp - mb)*c(j)
+        s(j) = mb*ss + (1.0_wp - mb)*s(j)
+        v(j) = mb*(hh*l2(j)*(l1(j) + d2)) + (1.0_wp - mb)*v(j)
+        dv(1, j) = mb*(hh*l2(j)*(1.0_wp + dd2*daa) + hh*l2(j)) + (1.0_wp - mb)*dv(1, j)
+        dv(2, j) = mb*(hh*l2(j)*(-cc*inv_s + dd2*dab) + hh*(l1(j) + d2)) &
+                   + (1.0_wp - mb)*dv(2, j)
+      end do
+      return
+    end if
     do j = 1, n
       if (below(j) < 0.0_wp) cycle
       rr2 = l2(j)**2 + (l1(j) - d0)**2

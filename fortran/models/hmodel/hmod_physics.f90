@@ -3,6 +3,7 @@
 !> Internal convention: compression positive, in-plane Voigt (11, 22, 12), engineering shear.
 module hmod_physics
   use hm_kinds, only: wp, pi, finite
+  use, intrinsic :: iso_fortran_env, only: int64
   use hm_status, only: HM_OK, HM_ERR_NO_CONVERGENCE, HM_ERR_INADMISSIBLE_INITIAL, &
                        HM_ERR_INITIAL_STRESS
   use hmod_props, only: hmod_params, HMOD_ID, RENEW_PACKING, RENEW_LOSS_OPEN, RENEW_LOADED
@@ -13,13 +14,13 @@ module hmod_physics
   use hm_substep, only: substep_count
   use hm_tensor, only: strain_emax_2d
   use hmod_hexagon, only: hex_params, hex_result, hex_solve, hex_solve_batch, hex_init, expm_small, &
-                        expm_batch, REGIME_OPEN, REGIME_STICK, hex_regime
+                        expm_batch, REGIME_OPEN, REGIME_STICK, hex_regime, length_factors
   implicit none
   private
 
   integer, parameter :: CHUNK = 64         !! hexagons per batch (hex_solve_batch)
   !> columns of the renewal update's work arrays: per direction, per hexagon (renew_core)
-  integer, parameter :: RW_NDIR = 18, RW_NHEX = 8
+  integer, parameter :: RW_NDIR = 20, RW_NHEX = 9
 
   public :: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_fabric, hmodel_substeps, &
             isotropic_ratio
@@ -441,9 +442,9 @@ contains
   !> sensitivities as in hmodel_update). Stress: the Love average (Eq. 21) with weights
   !> w_k W_ck, the new hexagons included (they add volume, and no force unless loaded). The
   !> tangent includes the derivatives of the weights with respect to deps_nn. The birth then
-  !> enters the stored state by merge_birth (after the stress: the stress and tangent returned
-  !> are those of the unmerged population [choice: the merge moves the Love sum by
-  !> O(increment), see docs/critical_state.md#cohorts]).
+  !> enters the stored state by the merge rule (merge_listed; after the stress: the stress and
+  !> tangent returned are those of the unmerged population [choice: the merge moves the Love
+  !> sum by O(increment), see docs/critical_state.md#cohorts]).
   pure subroutine hmodel_update_renew(par, deps, statev, sig, ddsdde, status, info, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
@@ -454,15 +455,13 @@ contains
     real(wp), intent(out) :: info(4)         !! failing direction for the message
     real(wp), intent(in) :: sig_old(3)       !! stress at the start of the increment
     ! the per-direction and per-hexagon work arrays on the heap [choice: 3 NDIR hexagons of
-    ! them would need about 0.3 KiB of stack per direction, docs/contract.md]
-    real(wp), allocatable :: wk(:, :), wh(:, :)
-    logical, allocatable :: wl(:)
-    integer :: n, nh, ierr
+    ! them would need about 0.3 KiB of stack per direction, docs/contract.md], in one
+    ! allocation: RW_NDIR columns of NDIR, then RW_NHEX columns of NDIR NCOH
+    real(wp), allocatable :: wr(:)
+    integer :: n, nh, ierr, i0
     n = par%ndir
     nh = n*par%ncoh
-    allocate (wk(n, RW_NDIR), stat=ierr)
-    if (ierr == 0) allocate (wh(nh, RW_NHEX), stat=ierr)
-    if (ierr == 0) allocate (wl(nh), stat=ierr)
+    allocate (wr(n*RW_NDIR + nh*RW_NHEX), stat=ierr)
     if (ierr /= 0) then
       info = 0.0_wp
       info(4) = 1.0_wp
@@ -471,21 +470,30 @@ contains
       status = HM_ERR_NO_CONVERGENCE
       return
     end if
-    call renew_core(par, deps, statev, sig, ddsdde, status, info, wk(:, 1:3), wk(:, 4), &
-                    wh(:, 1), wh(:, 2), wh(:, 3), wh(:, 4), wh(:, 5), wh(:, 6), wl, &
-                    wk(:, 5), wk(:, 6), wk(:, 7), wk(:, 8), wk(:, 9), wh(:, 7), wh(:, 8), &
-                    wk(:, 10), wk(:, 11), wk(:, 12), wk(:, 13), wk(:, 14), wk(:, 15), &
-                    wk(:, 16), wk(:, 17), wk(:, 18), sig_old)
+    i0 = n*RW_NDIR
+    call renew_core(par, deps, statev, sig, ddsdde, status, info, wr(1:3*n), wr(3*n + 1:4*n), &
+                    wr(i0 + 1:i0 + nh), wr(i0 + nh + 1:i0 + 2*nh), wr(i0 + 2*nh + 1:i0 + 3*nh), &
+                    wr(i0 + 3*nh + 1:i0 + 4*nh), wr(i0 + 4*nh + 1:i0 + 5*nh), &
+                    wr(i0 + 5*nh + 1:i0 + 6*nh), wr(i0 + 8*nh + 1:i0 + 9*nh), &
+                    wr(4*n + 1:5*n), wr(5*n + 1:6*n), wr(6*n + 1:7*n), wr(7*n + 1:8*n), &
+                    wr(8*n + 1:9*n), wr(i0 + 6*nh + 1:i0 + 7*nh), wr(i0 + 7*nh + 1:i0 + 8*nh), &
+                    wr(9*n + 1:10*n), wr(10*n + 1:11*n), wr(11*n + 1:12*n), wr(12*n + 1:13*n), &
+                    wr(13*n + 1:14*n), wr(14*n + 1:15*n), wr(15*n + 1:16*n), &
+                    wr(16*n + 1:17*n), wr(17*n + 1:18*n), wr(18*n + 1:19*n), &
+                    wr(19*n + 1:20*n), size(statev), sig_old)
   end subroutine hmodel_update_renew
 
   !> The body of hmodel_update_renew, on the work arrays it allocates (explicit shapes: the
   !> code is that of automatic arrays).
   pure subroutine renew_core(par, deps, statev, sig, ddsdde, status, info, pn, w, cn, sn, tn, &
                              l1n, l2n, wn, opn, enk, etk, ek, gk, wb, fh, gh, q1, q2, qv, q1e, &
-                             q1t, q2e, q2t, qve, qvt, sig_old)
+                             q1t, q2e, q2t, qve, qvt, e1k, e2k, ns, sig_old)
     type(hmod_params), intent(in) :: par       !! parameters
     real(wp), intent(in) :: deps(3)          !! strain increment (11, 22, gamma12), compression > 0
-    real(wp), intent(inout) :: statev(:)     !! state (header and blocks, see hmod_state)
+    integer, intent(in) :: ns                !! size of statev
+    ! (explicit shape: unit stride in every access; the caller's STATEV is contiguous, so it
+    ! is passed as it lies)
+    real(wp), intent(inout) :: statev(ns)    !! state (header and blocks, see hmod_state)
     real(wp), intent(out) :: sig(3)          !! new stress (11, 22, 12), compression > 0
     real(wp), intent(out) :: ddsdde(3, 3)    !! d sig / d deps
     integer, intent(out) :: status           !! HM_OK or HM_ERR_NO_CONVERGENCE
@@ -493,14 +501,14 @@ contains
     ! work arrays (scratch: their values on entry are not used)
     real(wp), intent(inout) :: pn(par%ndir, 3)       !! n (x) n per direction, Voigt (-)
     real(wp), intent(inout) :: w(par%ndir)           !! direction weights (-)
-    ! the new state per hexagon: cos, sin of the angle, T1, l1, l2, weight; contact 1 open
+    ! the new state per hexagon: cos, sin of the angle, T1, l1, l2, weight; open or not
     real(wp), intent(inout) :: cn(par%ndir*par%ncoh)   !! cos(alpha) (-)
     real(wp), intent(inout) :: sn(par%ndir*par%ncoh)   !! sin(alpha) (-)
     real(wp), intent(inout) :: tn(par%ndir*par%ncoh)   !! T1 (force)
     real(wp), intent(inout) :: l1n(par%ndir*par%ncoh)  !! l1 (length)
     real(wp), intent(inout) :: l2n(par%ndir*par%ncoh)  !! l2 (length)
     real(wp), intent(inout) :: wn(par%ndir*par%ncoh)   !! cohort weight (-)
-    logical, intent(inout) :: opn(par%ndir*par%ncoh)   !! open after the increment
+    real(wp), intent(inout) :: opn(par%ndir*par%ncoh)  !! 1 where open after the increment, else 0
     ! per direction: n.deps.n, t.deps.t, the weight factor exp(LAMBDA_H deps_nn), LAMBDA_H
     ! where dilative, the births' weight
     real(wp), intent(inout) :: enk(par%ndir)           !! n.deps.n (-)
@@ -516,6 +524,8 @@ contains
     real(wp), intent(inout) :: q1(par%ndir), q1e(par%ndir), q1t(par%ndir)  !! v s1 and d/d(en, et)
     real(wp), intent(inout) :: q2(par%ndir), q2e(par%ndir), q2t(par%ndir)  !! v s2 and d/d(en, et)
     real(wp), intent(inout) :: qv(par%ndir), qve(par%ndir), qvt(par%ndir)  !! v and d/d(en, et)
+    ! per direction: the length factors of the step (hex_solve_batch's, once for all cohorts)
+    real(wp), intent(inout) :: e1k(par%ndir), e2k(par%ndir)  !! exp(-en), exp(-et) (-)
     real(wp), intent(in) :: sig_old(3)       !! stress at the start of the increment
     ! the loaded births (RENEW_LOADED): mean stress, T1, l1, l2, v of the birth
     real(wp) :: pb, tbl, l1bl, l2bl, vbl, tb, vpb
@@ -524,18 +534,20 @@ contains
     type(hex_params) :: hp
     type(hex_result) :: r
     ! n.deps.n and t.deps.t of a batch that crosses a cohort boundary
-    real(wp) :: ben(CHUNK), bet(CHUNK)
+    real(wp) :: ben(CHUNK), bet(CHUNK), be1(CHUNK), be2(CHUNK)
     real(wp) :: rm, tr, c, s, t, l1, l2, fix, g, x, wsum, wbsum, fs, fo
     real(wp) :: bs1(CHUNK), bs2(CHUNK), bv(CHUNK), ml1(CHUNK), ml2(CHUNK)
     real(wp) :: bw(max(CHUNK, par%ndir))
     real(wp) :: bc(CHUNK), bsn(CHUNK), bds1(2, CHUNK), bds2(2, CHUNK), bdv(2, CHUNK)
-    integer :: breg(CHUNK), fl(par%ndir*par%ncoh + 1), nfill
+    integer :: breg(CHUNK), fl(par%ndir*par%ncoh + 1), nw, kg
+    integer(int64) :: bits(par%ndir*par%ncoh/64 + 2), bacc
     real(wp) :: zin(4, 2)
     real(wp) :: cb, sb, l1b, l2b, vb, om, eb
     type(love_sums) :: acc
     real(wp) :: asum, zs(9), zt(13), rv, chk, chk4(4)
     integer :: n, nc, nh, m, k, j, i, ic, is, it, il1, il2, iw, k0, nk, coh, h, hk, ho, kr, kb
-    integer :: ia, ib
+    integer :: ia, ib, nm, nb, hf
+    logical :: lossopen
     logical :: ok
 
     info = 0.0_wp
@@ -560,14 +572,6 @@ contains
     wsum = 0.0_wp
     fs = 0.0_wp
     fo = 0.0_wp
-    ! the new state starts as the old one (empty cohorts keep theirs, open until they fill)
-    cn = statev(ic + 1:ic + nh)
-    sn = statev(is + 1:is + nh)
-    tn = statev(it + 1:it + nh)
-    l1n = statev(il1 + 1:il1 + nh)
-    l2n = statev(il2 + 1:il2 + nh)
-    wn = statev(iw + 1:iw + nh)
-    opn = .true.
     ! per direction, once: n.deps.n, the weight factor ek = exp(LAMBDA_H deps_nn) (survival
     ! of the cohorts where deps_nn < 0, births where deps_nn > 0) and gk = d log(survival)/d en
     ! (one vectorised call: expm_batch(0) = 1 exactly, as expm_small)
@@ -578,8 +582,10 @@ contains
       wb(k) = par%lambda_h*enk(k)
     end do
     call expm_batch(n, wb, ek)
+    if (m == 1) call length_factors(n, enk, etk, e1k, e2k)
     ! survival factor fh of every hexagon over the increment and gh = d log(fh)/d en
     call loss_fractions(par, statev, enk, ek, gk, fh, gh)
+    lossopen = iand(par%renew_rule, RENEW_LOSS_OPEN) /= 0
     ! the birth angle is one per call (it depends on the state at the start of the increment)
     eb = 0.0_wp
     if (iand(par%renew_rule, RENEW_PACKING) /= 0) then
@@ -612,27 +618,37 @@ contains
     ! state (copied above) and add nothing.
     q1 = 0.0_wp; q2 = 0.0_wp; qv = 0.0_wp; q1e = 0.0_wp; q1t = 0.0_wp
     q2e = 0.0_wp; q2t = 0.0_wp; qve = 0.0_wp; qvt = 0.0_wp
-    ! the flags of the runs (vectorised), then one pass over them
-    nfill = 0
+    ! the runs: one bit per hexagon with weight, 64 to a word, then the runs and the gaps
+    ! between them found a word at a time (next_bit) [choice: the scan one hexagon at a time
+    ! took 2.5 k instructions a call at 10 % axial strain]. The gaps (empty hexagons) keep
+    ! their state and are open; the hexagons of the runs get theirs below.
     do h = 1, nh
       fl(h) = merge(1, 0, statev(iw + h) > 0.0_wp)
-      nfill = nfill + fl(h)
     end do
-    fl(nh + 1) = 0
-    kr = 1
-    do while (kr <= nh)
-      if (fl(kr) == 0) then
-        kr = kr + 1
-        cycle
+    nw = (nh + 63)/64
+    do j = 1, nw
+      ib = (j - 1)*64
+      bacc = 0_int64
+      do i = 1, min(64, nh - ib)
+        bacc = ior(bacc, shiftl(int(fl(ib + i), int64), i - 1))
+      end do
+      bits(j) = bacc
+    end do
+    bits(nw + 1) = 0_int64
+    kg = 1
+    do
+      kr = min(next_bit(bits, kg, .true.), nh + 1)
+      if (kr > kg) then
+        cn(kg:kr - 1) = statev(ic + kg:ic + kr - 1)
+        sn(kg:kr - 1) = statev(is + kg:is + kr - 1)
+        tn(kg:kr - 1) = statev(it + kg:it + kr - 1)
+        l1n(kg:kr - 1) = statev(il1 + kg:il1 + kr - 1)
+        l2n(kg:kr - 1) = statev(il2 + kg:il2 + kr - 1)
+        wn(kg:kr - 1) = statev(iw + kg:iw + kr - 1)
+        opn(kg:kr - 1) = 1.0_wp
       end if
-      kb = kr
-      if (nfill == nh) then
-        kb = nh
-      else
-        do while (fl(kb + 1) /= 0)
-          kb = kb + 1
-        end do
-      end if
+      if (kr > nh) exit
+      kb = next_bit(bits, kr, .false.) - 1
       do h = kr, kb, CHUNK
         nk = min(CHUNK, kb - h + 1)
         ! the strains of the batch's directions: a slice of enk, etk, or (a batch that crosses
@@ -645,6 +661,8 @@ contains
             ib = min(nk - ia, n - k + 1)
             ben(ia + 1:ia + ib) = enk(k:k + ib - 1)
             bet(ia + 1:ia + ib) = etk(k:k + ib - 1)
+            be1(ia + 1:ia + ib) = e1k(k:k + ib - 1)
+            be2(ia + 1:ia + ib) = e2k(k:k + ib - 1)
             ia = ia + ib
             k = 1
           end do
@@ -656,13 +674,15 @@ contains
                                  statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
                                  statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
                                  l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true., &
+                                 e1=e1k(k0:k0 + nk - 1), e2=e2k(k0:k0 + nk - 1))
           else
             call hex_solve_batch(hp, nk, ben, bet, statev(il1 + h:il1 + h + nk - 1), &
                                  statev(il2 + h:il2 + h + nk - 1), statev(ic + h:ic + h + nk - 1), &
                                  statev(is + h:is + h + nk - 1), statev(it + h:it + h + nk - 1), &
                                  l1n(h:h + nk - 1), l2n(h:h + nk - 1), bc, bsn, tn(h:h + nk - 1), &
-                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true.)
+                                 breg, bs1, bs2, bv, bds1, bds2, bdv, ok, open1=.true., &
+                                 e1=be1(1:nk), e2=be2(1:nk))
           end if
           if (.not. ok) then
             do i = 1, nk
@@ -723,15 +743,16 @@ contains
         do while (ia <= nk)
           ho = ((h + ia - 2)/n)*n
           ib = min(nk, ho + n - h + 1)
+          hf = merge(ho, 0, lossopen)
           do i = ia, ib
             hk = h + i - 1
             k = hk - ho
             fix = 1.5_wp - 0.5_wp*(bc(i)*bc(i) + bsn(i)*bsn(i))
             cn(hk) = bc(i)*fix
             sn(hk) = bsn(i)*fix
-            x = statev(iw + hk)*fh(hk)
+            x = statev(iw + hk)*fh(k + hf)
             wn(hk) = x
-            g = gh(hk)
+            g = gh(k + hf)
             q1(k) = q1(k) + x*bs1(i)
             q2(k) = q2(k) + x*bs2(i)
             qv(k) = qv(k) + x*bv(i)
@@ -741,7 +762,7 @@ contains
             q2t(k) = q2t(k) + x*(bds2(2, i)*ml2(i))
             qve(k) = qve(k) + x*(bdv(1, i)*ml1(i) + g*bv(i))
             qvt(k) = qvt(k) + x*(bdv(2, i)*ml2(i))
-            opn(hk) = breg(i) == REGIME_OPEN
+            opn(hk) = merge(1.0_wp, 0.0_wp, breg(i) == REGIME_OPEN)
             bw(i) = w(k)*x
           end do
           ia = ib + 1
@@ -756,7 +777,7 @@ contains
           end if
         end do
       end do
-      kr = kb + 1
+      kg = kb + 1
     end do
 
     ! the new hexagons of the contractive directions: weight wb = Omega (exp(lambda en) - 1),
@@ -858,11 +879,55 @@ contains
     end do
     ddsdde = ddsdde*rv
 
-    ! the births enter the stored state
+    ! the births enter the stored state: the merge rule (merge_listed), in two stages over the
+    ! directions (each direction's merges in the rule's order), the full merges of each stage
+    ! packed and done by merge_hex_batch [choice: vectorised, the divisions of about 40 merges a
+    ! call at 10 % axial strain no longer one by one; the same operations per merge, so the
+    ! results do not change]. fl, no longer needed, lists the directions of the full merges.
+    ! One pass over the directions: 1. an open cohort 2 joins cohort 3 (copied into an empty
+    ! one; a full merge listed in fl(1:nm)), or swaps with a closed one; 2. the births join
+    ! cohort 2, or fill it when empty (a full merge listed in fl(n + 1:n + nb); where cohort 2
+    ! waits for its full merge into cohort 3, the births fill it after that merge)
+    nm = 0
+    nb = 0
     do k = 1, n
-      if (wb(k) > 0.0_wp) call merge_birth(par, k, wb(k), cb, sb, tb, l1b, l2b, opn, cn, sn, &
-                                           tn, l1n, l2n, wn)
+      if (.not. wb(k) > 0.0_wp) cycle
+      h = n + k
+      if (wn(h) > 0.0_wp .and. opn(h) > 0.0_wp) then
+        j = h + n
+        if (wn(j) == 0.0_wp) then
+          cn(j) = cn(h); sn(j) = sn(h); tn(j) = tn(h)
+          l1n(j) = l1n(h); l2n(j) = l2n(h); wn(j) = wn(h)
+          wn(h) = 0.0_wp
+        else if (opn(j) > 0.0_wp) then
+          nm = nm + 1
+          fl(nm) = k
+          cycle
+        else
+          c = cn(h); s = sn(h); t = tn(h); l1 = l1n(h); l2 = l2n(h); x = wn(h)
+          cn(h) = cn(j); sn(h) = sn(j); tn(h) = tn(j)
+          l1n(h) = l1n(j); l2n(h) = l2n(j); wn(h) = wn(j)
+          cn(j) = c; sn(j) = s; tn(j) = t
+          l1n(j) = l1; l2n(j) = l2; wn(j) = x
+        end if
+      end if
+      if (wn(h) == 0.0_wp) then
+        cn(h) = cb; sn(h) = sb; tn(h) = tb
+        l1n(h) = l1b; l2n(h) = l2b; wn(h) = wb(k)
+      else
+        nb = nb + 1
+        fl(n + nb) = k
+      end if
     end do
+    call merge_listed(nm, fl(1:nm), n, 2*n, .false., wb, cb, sb, tb, l1b, l2b, cn, sn, tn, &
+                      l1n, l2n, wn)
+    do i = 1, nm
+      h = n + fl(i)
+      cn(h) = cb; sn(h) = sb; tn(h) = tb
+      l1n(h) = l1b; l2n(h) = l2b; wn(h) = wb(fl(i))
+    end do
+    call merge_listed(nb, fl(n + 1:n + nb), 0, n, .true., wb, cb, sb, tb, l1b, l2b, cn, sn, &
+                      tn, l1n, l2n, wn)
 
     ! (the six blocks summed hexagon by hexagon first, into fh, no longer needed; then four
     ! independent partial sums: both loops vectorise)
@@ -905,8 +970,37 @@ contains
     status = HM_OK
   end subroutine renew_core
 
+  !> The first position at or after p whose bit in bits (bit i - 1 of word j: position
+  !> 64 (j - 1) + i) is one (one) or zero (not one); past the last word: 64 size(bits) + 1.
+  pure integer function next_bit(bits, p, one) result(q)
+    integer(int64), intent(in) :: bits(:)  !! the bits, 64 to a word
+    integer, intent(in) :: p               !! first position looked at (>= 1)
+    logical, intent(in) :: one             !! look for a one, else for a zero
+    integer(int64) :: x
+    integer :: j
+    j = (p - 1)/64 + 1
+    if (j > size(bits)) then
+      q = p
+      return
+    end if
+    x = bits(j)
+    if (.not. one) x = not(x)
+    x = iand(x, shiftl(-1_int64, mod(p - 1, 64)))
+    do while (x == 0_int64)
+      j = j + 1
+      if (j > size(bits)) then
+        q = 64*size(bits) + 1
+        return
+      end if
+      x = bits(j)
+      if (.not. one) x = not(x)
+    end do
+    q = 64*(j - 1) + trailz(x) + 1
+  end function next_bit
+
   !> Survival factor fh over the increment of every hexagon (direction k, cohort c: entry
-  !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent. Contractive directions
+  !> (c - 1) NDIR + k) and gh = d log(fh)/d deps_nn, for the tangent; without RENEW_LOSS_OPEN
+  !> those of direction k only, in entry k (every cohort has them). Contractive directions
   !> keep their hexagons (fh = 1, gh = 0). In a dilative direction the weight
   !> Omega (1 - exp(LAMBDA_H deps_nn)) is lost (Omega: the direction's total weight):
   !> - RENEW_RULE without RENEW_LOSS_OPEN: every cohort loses the same fraction
@@ -921,25 +1015,27 @@ contains
   !>   loses in proportion.
   pure subroutine loss_fractions(par, statev, enk, ek, gk, fh, gh)
     type(hmod_params), intent(in) :: par  !! parameters
-    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
-    real(wp), intent(in) :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
-    real(wp), intent(in) :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
-    real(wp), intent(in) :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
-    real(wp), intent(out) :: fh(:)      !! survival factor per hexagon (-)
-    real(wp), intent(out) :: gh(:)      !! d log(fh)/d deps_nn per hexagon (-)
+    real(wp), intent(in), contiguous :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in), contiguous :: enk(:)      !! n.deps.n per direction, compression > 0 (-)
+    real(wp), intent(in), contiguous :: ek(:)       !! exp(LAMBDA_H n.deps.n) per direction (-)
+    real(wp), intent(in), contiguous :: gk(:)       !! LAMBDA_H where dilative, else 0 (-)
+    real(wp), intent(out), contiguous :: fh(:)      !! survival factor per hexagon (-)
+    real(wp), intent(out), contiguous :: gh(:)      !! d log(fh)/d deps_nn per hexagon (-)
     real(wp) :: om, wo, wc, ls, x
     logical :: op(par%ncoh)
     integer :: n, nh, k, coh, h, is, il2, iw
     n = par%ndir
     nh = n*par%ncoh
-    do coh = 1, par%ncoh
-      do k = 1, n
-        h = (coh - 1)*n + k
-        fh(h) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
-        gh(h) = gk(k)
-      end do
+    do k = 1, n
+      fh(k) = merge(ek(k), 1.0_wp, enk(k) < 0.0_wp)
+      gh(k) = gk(k)
     end do
+    ! (without RENEW_LOSS_OPEN every cohort has its direction's: only fh(1:n), gh(1:n) set)
     if (iand(par%renew_rule, RENEW_LOSS_OPEN) == 0) return
+    do coh = 2, par%ncoh
+      fh((coh - 1)*n + 1:coh*n) = fh(1:n)
+      gh((coh - 1)*n + 1:coh*n) = gh(1:n)
+    end do
     is = hmod_block_start(HB_SINA, nh) - 1
     il2 = hmod_block_start(HB_L2, nh) - 1
     iw = hmod_block_start(HB_W, nh) - 1
@@ -990,8 +1086,8 @@ contains
   !> not the packing; the load-bearing skeleton is the packing new contacts form in]
   pure real(wp) function closed_void_ratio(par, statev, w) result(e)
     type(hmod_params), intent(in) :: par  !! parameters
-    real(wp), intent(in) :: statev(:)   !! state at the start of the increment
-    real(wp), intent(in) :: w(:)        !! direction weights (-)
+    real(wp), intent(in), contiguous :: statev(:)   !! state at the start of the increment
+    real(wp), intent(in), contiguous :: w(:)        !! direction weights (-)
     real(wp) :: c, s, l1, l2, d1, d2, x, asum, wsum
     integer :: k, coh, h, nh
     nh = par%ndir*par%ncoh
@@ -1138,7 +1234,7 @@ contains
     vb = 0.5_wp*hp%h*l2b*(l1b + d2)
   end subroutine loaded_birth
 
-  !> The births of weight wb along direction k enter the stored state. Three cohorts per
+  !> The births enter the stored state (renew_core, in two stages). Three cohorts per
   !> direction [choice, docs/critical_state.md#cohorts]: 1 the initial population, 2 the renewed
   !> hexagons that carry force, 3 the renewed hexagons that have opened (carry nothing). The
   !> merge rule when full [choice: never average a closed hexagon with an open one, since the
@@ -1151,37 +1247,126 @@ contains
   !> weight means [choice: N1, N2 are linear in d1, d2 while both are closed, so the merged normal
   !> forces are the weight means of the forces, and |T1| <= tan(phi_g) N1 holds for the mean
   !> when it holds for each]; then l1 = d2 + 2 d1 cos(alpha), l2 = 2 d1 sin(alpha) (Eqs 15-16).
-  pure subroutine merge_birth(par, k, wb, cb, sb, tb, l1b, l2b, opn, cn, sn, tn, l1n, l2n, wn)
-    type(hmod_params), intent(in) :: par     !! parameters
-    integer, intent(in) :: k               !! direction
-    real(wp), intent(in) :: wb             !! weight of the births (-)
-    real(wp), intent(in) :: cb, sb         !! cos, sin of the birth angle (birth_angle)
-    real(wp), intent(in) :: tb             !! T1 of the births (force)
-    real(wp), intent(in) :: l1b, l2b       !! length and width of the births (length)
-    logical, intent(in) :: opn(:)          !! hexagon open (no force) after the increment
-    real(wp), intent(inout) :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! the state
-    real(wp) :: x(6)
-    integer :: h2, h3
-    h2 = par%ndir + k
-    h3 = 2*par%ndir + k
-    if (wn(h2) > 0.0_wp .and. opn(h2)) then
-      if (wn(h3) == 0.0_wp .or. opn(h3)) then
-        call merge_hex(wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), &
-                       wn(h3), cn(h3), sn(h3), tn(h3), l1n(h3), l2n(h3))
-        wn(h2) = 0.0_wp
+  !>
+  !> The full merges of one stage of renew_core (both weights positive), listed by direction
+  !> ks(1:nm): hexagon a = ha + k into b = hb + k, or (birth) the births of weight wbk(k)
+  !> (cos cb, sin sb, T1 tb: 0 unless loaded, lengths l1b, l2b) into b. Packed by CHUNK and
+  !> done by merge_hex_batch; the few it cannot take (a large angle difference) by merge_hex.
+  !> After a merge of a (not a birth) into b, a is empty.
+  pure subroutine merge_listed(nm, ks, ha, hb, birth, wbk, cb, sb, tb, l1b, l2b, cn, sn, tn, &
+                               l1n, l2n, wn)
+    integer, intent(in) :: nm                !! merges
+    integer, intent(in), contiguous :: ks(:)     !! their directions
+    integer, intent(in) :: ha, hb            !! offsets of hexagons a and b (ha unused for births)
+    logical, intent(in) :: birth             !! a is the birth of the direction
+    real(wp), intent(in), contiguous :: wbk(:)   !! weight of the births per direction (-)
+    real(wp), intent(in) :: cb, sb, l1b, l2b !! the birth hexagon: cos, sin, l1, l2
+    real(wp), intent(in) :: tb               !! its T1 (force; 0: just touching)
+    real(wp), intent(inout), contiguous :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! state
+    real(wp) :: wa(CHUNK), ca(CHUNK), sa(CHUNK), ta(CHUNK), l1a(CHUNK), l2a(CHUNK)
+    real(wp) :: wo(CHUNK), co(CHUNK), so(CHUNK), to(CHUNK), l1o(CHUNK), l2o(CHUNK)
+    real(wp) :: bad(CHUNK)
+    integer :: i0, np, i, k, a, b, nbad
+    do i0 = 1, nm, CHUNK
+      np = min(CHUNK, nm - i0 + 1)
+      if (birth) then
+        do i = 1, np
+          wa(i) = wbk(ks(i0 + i - 1))
+          ca(i) = cb
+          sa(i) = sb
+          ta(i) = tb
+          l1a(i) = l1b
+          l2a(i) = l2b
+        end do
       else
-        x = [cn(h2), sn(h2), tn(h2), l1n(h2), l2n(h2), wn(h2)]
-        cn(h2) = cn(h3); sn(h2) = sn(h3); tn(h2) = tn(h3)
-        l1n(h2) = l1n(h3); l2n(h2) = l2n(h3); wn(h2) = wn(h3)
-        cn(h3) = x(1); sn(h3) = x(2); tn(h3) = x(3)
-        l1n(h3) = x(4); l2n(h3) = x(5); wn(h3) = x(6)
+        do i = 1, np
+          a = ha + ks(i0 + i - 1)
+          wa(i) = wn(a)
+          ca(i) = cn(a)
+          sa(i) = sn(a)
+          ta(i) = tn(a)
+          l1a(i) = l1n(a)
+          l2a(i) = l2n(a)
+        end do
       end if
-    end if
-    call merge_hex(wb, cb, sb, tb, l1b, l2b, wn(h2), cn(h2), sn(h2), tn(h2), l1n(h2), &
-                   l2n(h2))
-  end subroutine merge_birth
+      do i = 1, np
+        b = hb + ks(i0 + i - 1)
+        wo(i) = wn(b)
+        co(i) = cn(b)
+        so(i) = sn(b)
+        to(i) = tn(b)
+        l1o(i) = l1n(b)
+        l2o(i) = l2n(b)
+      end do
+      call merge_hex_batch(np, wa, ca, sa, ta, l1a, l2a, wo, co, so, to, l1o, l2o, bad, nbad)
+      do i = 1, np
+        k = ks(i0 + i - 1)
+        b = hb + k
+        if (bad(i) > 0.0_wp) then
+          call merge_hex(wa(i), ca(i), sa(i), ta(i), l1a(i), l2a(i), wn(b), cn(b), sn(b), &
+                         tn(b), l1n(b), l2n(b))
+        else
+          wn(b) = wo(i)
+          cn(b) = co(i)
+          sn(b) = so(i)
+          tn(b) = to(i)
+          l1n(b) = l1o(i)
+          l2n(b) = l2o(i)
+        end if
+        if (.not. birth) wn(ha + k) = 0.0_wp
+      end do
+    end do
+  end subroutine merge_listed
 
-  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_birth. An empty b
+  !> merge_hex on np packed pairs with both weights positive, branch-free (it vectorises): the
+  !> same operations as merge_hex's series branches. On return bad = 1 where those do not apply
+  !> (|sd| >= 0.1 cd or cd <= 0, or |f delta| >= 0.05: merge_hex must take the pair, the b
+  !> arrays hold no result there), else -1; nbad counts them.
+  pure subroutine merge_hex_batch(np, wa, ca, sa, ta, l1a, l2a, wb, cb, sb, tb, l1b, l2b, bad, &
+                                  nbad)
+    integer, intent(in) :: np                                    !! pairs
+    real(wp), intent(in) :: wa(np), ca(np), sa(np), ta(np), l1a(np), l2a(np)  !! hexagons a
+    real(wp), intent(inout) :: wb(np), cb(np), sb(np), tb(np), l1b(np), l2b(np)  !! b, the result
+    real(wp), intent(out) :: bad(np)       !! > 0: not done here
+    integer, intent(out) :: nbad           !! their number
+    real(wp) :: wt, f, d1, d2, sd, cd, x, x2, dl, q, sr, c, s, ok
+    integer :: i
+    nbad = 0
+    do i = 1, np
+      wt = wa(i) + wb(i)
+      f = wa(i)/wt
+      d1 = (wa(i)*0.5_wp*l2a(i)/sa(i) + wb(i)*0.5_wp*l2b(i)/sb(i))/wt
+      d2 = (wa(i)*(l1a(i) - l2a(i)*ca(i)/sa(i)) + wb(i)*(l1b(i) - l2b(i)*cb(i)/sb(i)))/wt
+      tb(i) = (wa(i)*ta(i) + wb(i)*tb(i))/wt
+      sd = sa(i)*cb(i) - ca(i)*sb(i)
+      cd = ca(i)*cb(i) + sa(i)*sb(i)
+      ok = merge(1.0_wp, 0.0_wp, cd > 0.0_wp)
+      ok = merge(ok, 0.0_wp, abs(sd) < 0.1_wp*cd)
+      x = sd/cd
+      x2 = x*x
+      dl = x*(1.0_wp - x2*(1.0_wp/3.0_wp - x2*(1.0_wp/5.0_wp - x2*(1.0_wp/7.0_wp &
+           - x2*(1.0_wp/9.0_wp - x2*(1.0_wp/11.0_wp - x2*(1.0_wp/13.0_wp &
+           - x2*(1.0_wp/15.0_wp - x2*(1.0_wp/17.0_wp)))))))))
+      dl = f*dl
+      ok = merge(ok, 0.0_wp, abs(dl) < 5.0e-2_wp)
+      x2 = dl*dl
+      q = 1.0_wp - x2*(0.5_wp - x2*(1.0_wp/24.0_wp - x2*(1.0_wp/720.0_wp - x2*(1.0_wp/40320.0_wp))))
+      sr = dl*(1.0_wp - x2*(1.0_wp/6.0_wp - x2*(1.0_wp/120.0_wp - x2*(1.0_wp/5040.0_wp &
+           - x2*(1.0_wp/362880.0_wp)))))
+      c = cb(i)
+      s = sb(i)*q + c*sr
+      c = c*q - sb(i)*sr
+      cb(i) = c
+      sb(i) = s
+      l2b(i) = 2.0_wp*d1*s
+      l1b(i) = d2 + 2.0_wp*d1*c
+      wb(i) = wt
+      bad(i) = 1.0_wp - 2.0_wp*ok
+      nbad = nbad + merge(0, 1, ok > 0.0_wp)
+    end do
+  end subroutine merge_hex_batch
+
+  !> Merge hexagon a (weight wa) into hexagon b (weight wb): see merge_listed. An empty b
   !> (wb = 0) becomes a. The mean angle is alpha_b + f (alpha_a - alpha_b), f = wa/(wa + wb),
   !> with the difference from its sine and cosine and (cos, sin) of the mean by rotating b's:
   !> for the small differences and weight fractions of a birth (f of order LAMBDA_H deps_nn)
