@@ -1275,7 +1275,7 @@ contains
   !> 90 deg: the side-force limit of hex_solve); then `ratio` = |T1|/N1 tells by how much, and
   !> `side` is true when the side-force limit, not Coulomb, is what the state violates (a
   !> Coulomb violation is reported as such even where both are violated).
-  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio, side)
+  pure subroutine hex_init(p, c, s, s1, s2, t, l1, l2, ok, ratio, side, d1_start, d2_start, nit)
     type(hex_params), intent(in) :: p   !! contact constants
     real(wp), intent(in) :: c, s        !! cos, sin of alpha_0 (-)
     real(wp), intent(in) :: s1, s2      !! hexagon stresses along n and t, compression > 0
@@ -1284,14 +1284,24 @@ contains
     logical, intent(out) :: ok          !! forces admissible
     real(wp), intent(out) :: ratio      !! |T1| / N1 (-)
     logical, intent(out), optional :: side  !! refused for a tensile side force (F2 < 0)
+    !> the fixed point's start (branch lengths, length; default d0, just touching) and its
+    !> largest number of iterations (default 50): a caller that solves for the angle at the
+    !> same time (hmod_physics:loaded_birth) takes one step at a time from the last one; a
+    !> step that has not settled returns ok = .false., ratio = -1 and l1, l2 of the step
+    real(wp), intent(in), optional :: d1_start, d2_start
+    integer, intent(in), optional :: nit
     real(wp) :: d1, d2, v, n1, n2, f2
-    integer :: it
+    integer :: it, nmax
     logical :: conv, sideko
     d1 = p%d0
     d2 = p%d0
+    if (present(d1_start)) d1 = d1_start
+    if (present(d2_start)) d2 = d2_start
+    nmax = 50
+    if (present(nit)) nmax = nit
     n1 = 0.0_wp
     conv = .false.
-    do it = 1, 50
+    do it = 1, nmax
       l1 = d2 + 2.0_wp*d1*c
       l2 = 2.0_wp*d1*s
       v = 0.5_wp*p%h*l2*(l1 + d2)

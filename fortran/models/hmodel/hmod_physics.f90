@@ -1191,7 +1191,8 @@ contains
   !> when a step is below 1e-12 rad. `ok` is false (and cb, sb are left as they came: the
   !> births just touch, as with RENEW_PACKING alone) if p <= 0, if hex_init finds the forces
   !> inadmissible (an angle below the isotropic range of hmod_model:admissible_alpha0_range)
-  !> or the overlaps do not settle, or if 40 steps do not converge.
+  !> or the overlaps do not settle, or if 80 steps do not converge. The Newton steps and
+  !> hex_init's fixed point are taken together, one step each (below).
   pure subroutine loaded_birth(par, hp, p, e, cb, sb, tb, l1b, l2b, vb, ok)
     type(hmod_params), intent(in) :: par   !! parameters
     type(hex_params), intent(in) :: hp     !! contact constants
@@ -1212,18 +1213,26 @@ contains
     if (.not. p > 0.0_wp) return
     atar = 2.0_wp*pi*par%rg**2*(1.0_wp + e)
     a = atan2(sb, cb)
-    do it = 1, 40
+    d1 = par%d0
+    d2 = par%d0
+    ! the angle and the overlaps together: one step of hex_init's fixed point from the last
+    ! overlaps, then one Newton step in the angle, until hex_init has settled at an angle whose
+    ! step is below 1e-12 rad (both converge linearly at a rate of order p/kn: about six steps,
+    ! where a full hex_init at every Newton angle took four to five of five to six steps each;
+    ! its serial divisions were most of the loaded births' time)
+    do it = 1, 80
       c = cos(a)
       s = sin(a)
-      call hex_init(hp, c, s, p, p, tb, l1b, l2b, ok, ratio)
-      if (.not. ok) return
+      call hex_init(hp, c, s, p, p, tb, l1b, l2b, ok, ratio, d1_start=d1, d2_start=d2, nit=1)
+      ! (settled, but the forces are not admissible at this angle: the fallback)
+      if (.not. ok .and. ratio >= 0.0_wp) return
       d1 = 0.5_wp*l2b/s
       d2 = l1b - 2.0_wp*d1*c
       ar = 0.5_wp*l2b*(l1b + d2)
       an = a + (atar - ar)/(2.0_wp*par%d0**2*(c + c*c - s*s))
       an = min(max(an, pi/9.0_wp), pi/3.0_wp)
-      if (abs(an - a) < 1.0e-12_wp) exit
-      if (it == 40) then
+      if (ok .and. abs(an - a) < 1.0e-12_wp) exit
+      if (it == 80) then
         ok = .false.
         return
       end if
