@@ -14,35 +14,49 @@ module hm_testing
 
   public :: bench_batch, bench_points, batch_compare, core_points
 
+  !> The C entries the hooks call (include/hmicro.h), declared once for the module.
+  interface
+    subroutine hmicro_update_batch_info(npt, ntens, nstatv, nprops, stress, statev, ddsdde, &
+                                        dstran, props, nsub, status, info) &
+        bind(C, name='hmicro_update_batch_info')
+      import :: c_int, c_double
+      implicit none
+      integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
+      real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
+      real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
+      real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
+      integer(c_int), intent(out) :: nsub(npt), status(npt)
+      real(c_double), intent(out) :: info(4, npt)
+    end subroutine hmicro_update_batch_info
+    subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
+                                   props, status) bind(C, name='hmicro_update_batch')
+      import :: c_int, c_double
+      implicit none
+      integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
+      real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
+      real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
+      real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
+      integer(c_int), intent(out) :: status(npt)
+    end subroutine hmicro_update_batch
+    subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
+                             status, info) bind(C, name='hmicro_update')
+      import :: c_int, c_double
+      implicit none
+      integer(c_int), value, intent(in) :: ntens, nstatv, nprops
+      real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
+      real(c_double), intent(out) :: ddsdde(ntens, ntens)
+      real(c_double), intent(in) :: dstran(ntens), props(nprops)
+      integer(c_int), intent(out) :: nsub, status
+      real(c_double), intent(out) :: info(4)
+    end subroutine hmicro_update
+  end interface
+
 contains
 
   !> Benchmark of the C entries on npt copies of one point: mode 0, npt hmicro_update calls;
   !> mode 1, one hmicro_update_batch call of npt points. Repeated ncalls times from the same
   !> state and increment (the copies are made outside the timed region). Seconds per point.
   subroutine bench_batch(stress0, statev0, dstran, props, npt, ncalls, mode, seconds, status)
-    interface
-      subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
-                                     props, status) bind(C, name='hmicro_update_batch')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
-        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
-        integer(c_int), intent(out) :: status(npt)
-      end subroutine hmicro_update_batch
-      subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
-                               status, info) bind(C, name='hmicro_update')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens)
-        real(c_double), intent(in) :: dstran(ntens), props(nprops)
-        integer(c_int), intent(out) :: nsub, status
-        real(c_double), intent(out) :: info(4)
-      end subroutine hmicro_update
-    end interface
     integer, intent(in) :: npt, ncalls, mode              !! points, repetitions, entry used
     real(c_double), intent(in) :: stress0(:), statev0(:), dstran(:), props(:)  !! one point
     real(c_double), intent(out) :: seconds                !! seconds per point
@@ -91,29 +105,6 @@ contains
   !> without renewal only), core_points: the update alone. Repeated ncalls times from the same
   !> states (copied outside the timed region). Seconds per point.
   subroutine bench_points(stress0, statev0, dstran, props, ncalls, mode, seconds, status)
-    interface
-      subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
-                                     props, status) bind(C, name='hmicro_update_batch')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
-        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
-        integer(c_int), intent(out) :: status(npt)
-      end subroutine hmicro_update_batch
-      subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
-                               status, info) bind(C, name='hmicro_update')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens)
-        real(c_double), intent(in) :: dstran(ntens), props(nprops)
-        integer(c_int), intent(out) :: nsub, status
-        real(c_double), intent(out) :: info(4)
-      end subroutine hmicro_update
-    end interface
     real(c_double), intent(in) :: stress0(:, :), statev0(:, :), dstran(:, :)  !! points
     real(c_double), intent(in) :: props(:)               !! PROPS
     integer, intent(in) :: ncalls, mode                  !! repetitions, entry used
@@ -163,41 +154,6 @@ contains
   !> info those of the single calls (bad = 0, else the first point that differs).
   subroutine batch_compare(stress, statev, dstran, props, bst, bsv, bdd, bstat, sst, ssv, sdd, &
                            sstat, bad)
-    interface
-      subroutine hmicro_update_batch_info(npt, ntens, nstatv, nprops, stress, statev, ddsdde, &
-                                          dstran, props, nsub, status, info) &
-          bind(C, name='hmicro_update_batch_info')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
-        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
-        integer(c_int), intent(out) :: nsub(npt), status(npt)
-        real(c_double), intent(out) :: info(4, npt)
-      end subroutine hmicro_update_batch_info
-      subroutine hmicro_update_batch(npt, ntens, nstatv, nprops, stress, statev, ddsdde, dstran, &
-                                     props, status) bind(C, name='hmicro_update_batch')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: npt, ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens, npt), statev(nstatv, npt)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens, npt)
-        real(c_double), intent(in) :: dstran(ntens, npt), props(nprops)
-        integer(c_int), intent(out) :: status(npt)
-      end subroutine hmicro_update_batch
-      subroutine hmicro_update(ntens, nstatv, nprops, stress, statev, ddsdde, dstran, props, nsub, &
-                               status, info) bind(C, name='hmicro_update')
-        import :: c_int, c_double
-        implicit none
-        integer(c_int), value, intent(in) :: ntens, nstatv, nprops
-        real(c_double), intent(inout) :: stress(ntens), statev(nstatv)
-        real(c_double), intent(out) :: ddsdde(ntens, ntens)
-        real(c_double), intent(in) :: dstran(ntens), props(nprops)
-        integer(c_int), intent(out) :: nsub, status
-        real(c_double), intent(out) :: info(4)
-      end subroutine hmicro_update
-    end interface
     real(c_double), intent(in) :: stress(:, :), statev(:, :)   !! points (ntens, npt), (nstatv, npt)
     real(c_double), intent(in) :: dstran(:, :), props(:)       !! increments, PROPS
     real(c_double), intent(out) :: bst(:, :), bsv(:, :), bdd(:, :, :), sst(:, :), ssv(:, :), sdd(:, :, :)
