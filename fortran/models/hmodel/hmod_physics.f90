@@ -1275,7 +1275,7 @@ contains
     real(wp) :: wa(CHUNK), ca(CHUNK), sa(CHUNK), ta(CHUNK), l1a(CHUNK), l2a(CHUNK)
     real(wp) :: wo(CHUNK), co(CHUNK), so(CHUNK), to(CHUNK), l1o(CHUNK), l2o(CHUNK)
     real(wp) :: bad(CHUNK)
-    integer :: i0, np, i, k, a, b, nbad
+    integer :: i0, np, i, k, b, nbad
     do i0 = 1, nm, CHUNK
       np = min(CHUNK, nm - i0 + 1)
       if (birth) then
@@ -1288,25 +1288,11 @@ contains
           l2a(i) = l2b
         end do
       else
-        do i = 1, np
-          a = ha + ks(i0 + i - 1)
-          wa(i) = wn(a)
-          ca(i) = cn(a)
-          sa(i) = sn(a)
-          ta(i) = tn(a)
-          l1a(i) = l1n(a)
-          l2a(i) = l2n(a)
-        end do
+        call gather_hex(np, ks(i0:i0 + np - 1), ha, cn, sn, tn, l1n, l2n, wn, ca, sa, ta, l1a, &
+                        l2a, wa)
       end if
-      do i = 1, np
-        b = hb + ks(i0 + i - 1)
-        wo(i) = wn(b)
-        co(i) = cn(b)
-        so(i) = sn(b)
-        to(i) = tn(b)
-        l1o(i) = l1n(b)
-        l2o(i) = l2n(b)
-      end do
+      call gather_hex(np, ks(i0:i0 + np - 1), hb, cn, sn, tn, l1n, l2n, wn, co, so, to, l1o, l2o, &
+                      wo)
       call merge_hex_batch(np, wa, ca, sa, ta, l1a, l2a, wo, co, so, to, l1o, l2o, bad, nbad)
       do i = 1, np
         k = ks(i0 + i - 1)
@@ -1326,6 +1312,25 @@ contains
       end do
     end do
   end subroutine merge_listed
+
+  !> The hexagons h = off + ks(i) of the state, i = 1..np, packed (merge_listed).
+  pure subroutine gather_hex(np, ks, off, cn, sn, tn, l1n, l2n, wn, c, s, t, l1, l2, w)
+    integer, intent(in) :: np                  !! hexagons
+    integer, intent(in) :: ks(np)              !! their directions
+    integer, intent(in) :: off                 !! offset of their cohort in the state
+    real(wp), intent(in), contiguous :: cn(:), sn(:), tn(:), l1n(:), l2n(:), wn(:)  !! state
+    real(wp), intent(out) :: c(np), s(np), t(np), l1(np), l2(np), w(np)  !! packed copies
+    integer :: i, h
+    do i = 1, np
+      h = off + ks(i)
+      w(i) = wn(h)
+      c(i) = cn(h)
+      s(i) = sn(h)
+      t(i) = tn(h)
+      l1(i) = l1n(h)
+      l2(i) = l2n(h)
+    end do
+  end subroutine gather_hex
 
   !> merge_hex on np packed pairs with both weights positive, branch-free (it vectorises): the
   !> same operations as merge_hex's series branches. On return bad = 1 where those do not apply
