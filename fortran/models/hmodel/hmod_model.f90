@@ -240,14 +240,13 @@ contains
     else
       ! (d1, d2 >= 0.1 d0: an overlap of 90 % of the grain diameter is no state of the model)
       !<check-cost> without: bad = 0
+      ! (the packing rules read STATEV 4 as the packing's void ratio, births at its density:
+      ! at most VOID_MAX_PACKING)
       bad = hmod_state_ok(statev, par%ndir, par%mu*par%kn*par%d0*(1.0_wp + 1.0e-9_wp), &
-                            0.1_wp*par%d0, par%ncoh)
+                          0.1_wp*par%d0, par%ncoh, &
+                          merge(VOID_MAX_PACKING, huge(1.0_wp), &
+                                iand(par%renew_rule, RENEW_PACKING) /= 0))
       !</check-cost>
-      ! the packing rules read STATEV 4 as the packing's void ratio (births at its density):
-      ! at most VOID_MAX_PACKING
-      if (bad == 0 .and. iand(par%renew_rule, RENEW_PACKING) /= 0) then
-        if (.not. statev(HS_VOID) <= VOID_MAX_PACKING) bad = HS_VOID
-      end if
       if (bad /= 0) then
         status = HM_ERR_STATE
         info(1:3) = [3.0_wp, real(bad, wp), statev(bad)]

@@ -122,18 +122,19 @@ contains
   !> Cheap invariants of an H-model state with `ndir` directions (header already checked),
   !> one pass over the blocks: every (COSA, SINA) a unit pair with SINA > 0 (0 < alpha < pi),
   !> lengths L1, L2 positive and finite, |T1| <= tmax (the Coulomb limit at the largest normal
-  !> force a closed contact can carry, tan(phi_g) kn 2 rg), VOID_RATIO > -1, the fractions in
+  !> force a closed contact can carry, tan(phi_g) kn 2 rg), VOID_RATIO in (-1, vmax], the fractions in
   !> [0, 1].
   !> Zeroed blocks, blocks laid out for another NDIR under a valid header, NaN and Inf fail.
   !> Returns the first bad STATEV index, 0 when the state is sound.
   !> With `ncoh` > 1 cohorts (renewal) the checks run over every cohort, and the weights are
   !> checked too: each finite and >= 0, those of every direction summing to > 0.
-  pure integer function hmod_state_ok(statev, ndir0, tmax, dmin, ncoh) result(bad)
+  pure integer function hmod_state_ok(statev, ndir0, tmax, dmin, ncoh, vmax) result(bad)
     real(wp), intent(in) :: statev(:)  !! STATEV, at least hmod_nstatv(ndir) entries
     integer, intent(in) :: ndir0       !! number of directions
     real(wp), intent(in) :: tmax       !! bound of |T1|: tan(phi_g) kn 2 rg (force)
     real(wp), intent(in) :: dmin       !! smallest branch length d1, d2 of a sound state (length)
     integer, intent(in), optional :: ncoh  !! cohorts per direction (-)
+    real(wp), intent(in), optional :: vmax  !! largest VOID_RATIO of a sound state (default huge)
     integer :: k, ic, is, it, i1, i2, ndir, nc, iw, c0
     integer(int64) :: nbad
     real(wp) :: c, s, ws, a, b, dmin2, x
@@ -222,7 +223,9 @@ contains
       end do
     end if
     ! (bounds written out: finite() is not inlined across modules)
-    if (.not. (statev(HS_VOID) > -1.0_wp .and. statev(HS_VOID) <= huge(1.0_wp))) bad = HS_VOID
+    x = huge(1.0_wp)
+    if (present(vmax)) x = vmax
+    if (.not. (statev(HS_VOID) > -1.0_wp .and. statev(HS_VOID) <= x)) bad = HS_VOID
     if (.not. (statev(HS_FRAC_SLIDE) >= 0.0_wp .and. statev(HS_FRAC_SLIDE) <= 1.0_wp)) then
       bad = HS_FRAC_SLIDE
     end if
