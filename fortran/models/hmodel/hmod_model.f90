@@ -17,8 +17,7 @@ module hmod_model
   use hmod_props, only: HMOD_ID, hmod_params, hmod_params_from_props, hmod_prop_info, &
                         hmod_prop_range, HMOD_NPROPS, HMOD_NPROPS_MIN, HP_NDIR, HP_KN, HP_RG, &
                         RENEW_PACKING
-  use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE, &
-                        HS_VOID
+  use hmod_state, only: hmod_nstatv, hmod_state_info, hmod_state_ok, HMOD_NHEADER, HS_FRAC_SLIDE
   use hmod_physics, only: hmodel_init, hmodel_update, hmodel_update_dirs, hmodel_substeps, &
                           isotropic_ratio
   use hm_circle, only: circle_directions

@@ -122,8 +122,8 @@ contains
   !> Cheap invariants of an H-model state with `ndir` directions (header already checked),
   !> one pass over the blocks: every (COSA, SINA) a unit pair with SINA > 0 (0 < alpha < pi),
   !> lengths L1, L2 positive and finite, |T1| <= tmax (the Coulomb limit at the largest normal
-  !> force a closed contact can carry, tan(phi_g) kn 2 rg), VOID_RATIO in (-1, vmax], the fractions in
-  !> [0, 1].
+  !> force a closed contact can carry, tan(phi_g) kn 2 rg), VOID_RATIO in (-1, vmax], the
+  !> fractions in [0, 1].
   !> Zeroed blocks, blocks laid out for another NDIR under a valid header, NaN and Inf fail.
   !> Returns the first bad STATEV index, 0 when the state is sound.
   !> With `ncoh` > 1 cohorts (renewal) the checks run over every cohort, and the weights are
